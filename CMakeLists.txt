@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.18)
+project(whitted_tracer LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+find_package(Python 3.11 COMPONENTS Interpreter Development.Module REQUIRED)
+execute_process(
+  COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+find_package(nanobind CONFIG REQUIRED)
+
+# The core is plain C++: a static library that a C++ test could link alone.
+add_library(tracer_core STATIC
+  tracer/src/scene.cpp
+  tracer/src/integrator.cpp
+  tracer/src/render.cpp)
+set_target_properties(tracer_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+find_package(Threads REQUIRED)
+target_link_libraries(tracer_core PUBLIC Threads::Threads)
+# No -ffast-math: IEEE semantics keep NaN checks and the stable root forms meaningful.
+target_compile_options(tracer_core PRIVATE -Wall -Wextra)
+
+option(TRACER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(TRACER_SANITIZE)
+  target_compile_options(tracer_core PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(tracer_core PUBLIC -fsanitize=address,undefined)
+endif()
+
+nanobind_add_module(_core NB_STATIC tracer/src/bindings.cpp)
+target_link_libraries(_core PRIVATE tracer_core)
+install(TARGETS _core LIBRARY DESTINATION tracer)

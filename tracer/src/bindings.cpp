@@ -1,0 +1,165 @@
+// Python bindings of the core: the only file that includes nanobind. It copies
+// numpy arrays into the core's scene, runs jobs without the GIL and hands the
+// outputs back as numpy arrays.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/tuple.h>
+
+#include <stdexcept>
+
+#include "render.h"
+
+namespace nb = nanobind;
+using namespace tracer;
+
+using Rows = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+using IntRows = nb::ndarray<const int32_t, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+
+namespace {
+
+Vec3 vec_at(const Rows &a, size_t row, size_t col) {
+    return {a(row, col), a(row, col + 1), a(row, col + 2)};
+}
+
+void require_columns(const Rows &a, size_t cols, const char *name) {
+    if (a.shape(1) != cols) throw std::invalid_argument(std::string(name) + ": wrong column count");
+}
+
+void add_info(std::vector<PrimInfo> &dst, const IntRows &info, size_t rows) {
+    if (info.shape(0) != rows) throw std::invalid_argument("info rows do not match primitives");
+    for (size_t i = 0; i < rows; ++i) dst.push_back({info(i, 0), info(i, 1)});
+}
+
+Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_info, Rows icyl,
+                 IntRows icyl_info, Rows fcyl, IntRows fcyl_info, Rows tris, IntRows tri_info,
+                 Rows materials, Rows lights, Rows camera, Rows settings, const Faults &faults) {
+    Scene s;
+    require_columns(spheres, 4, "spheres");
+    for (size_t i = 0; i < spheres.shape(0); ++i)
+        s.spheres.push_back({vec_at(spheres, i, 0), spheres(i, 3)});
+    add_info(s.info[kSphere], sphere_info, spheres.shape(0));
+    require_columns(planes, 4, "planes");
+    for (size_t i = 0; i < planes.shape(0); ++i) {
+        Vec3 n = vec_at(planes, i, 0);
+        double len = length(n);
+        s.planes.push_back({n / len, planes(i, 3) / len});
+    }
+    add_info(s.info[kPlane], plane_info, planes.shape(0));
+    require_columns(icyl, 5, "infinite cylinders");
+    for (size_t i = 0; i < icyl.shape(0); ++i) {
+        int axis = int(icyl(i, 4));
+        if (faults.wrong_cylinder_axis) axis = (axis + 1) % 3;
+        s.infinite_cylinders.push_back({vec_at(icyl, i, 0), icyl(i, 3), axis});
+    }
+    add_info(s.info[kCylinderInfinite], icyl_info, icyl.shape(0));
+    require_columns(fcyl, 8, "finite cylinders");
+    for (size_t i = 0; i < fcyl.shape(0); ++i) {
+        Vec3 p0 = vec_at(fcyl, i, 0), p1 = vec_at(fcyl, i, 3);
+        FiniteCylinder c;
+        c.p0 = p0;
+        c.height = length(p1 - p0);
+        c.axis = (p1 - p0) / c.height;
+        // Any unit vector across the axis, from the coordinate axis least aligned with it.
+        Vec3 helper = std::fabs(c.axis.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+        c.e1 = normalize(cross(helper, c.axis));
+        c.e2 = cross(c.axis, c.e1);
+        c.radius = fcyl(i, 6);
+        c.caps = fcyl(i, 7) != 0.0;
+        s.finite_cylinders.push_back(c);
+    }
+    add_info(s.info[kCylinderFinite], fcyl_info, fcyl.shape(0));
+    require_columns(tris, 9, "triangles");
+    for (size_t i = 0; i < tris.shape(0); ++i) {
+        Vec3 v0 = vec_at(tris, i, 0), e1 = vec_at(tris, i, 3) - v0, e2 = vec_at(tris, i, 6) - v0;
+        s.triangles.push_back({v0, e1, e2, normalize(cross(e1, e2))});
+        s.triangle_kinds.push_back(uint8_t(tri_info(i, 2)));
+    }
+    add_info(s.info[kTriangle], tri_info, tris.shape(0));
+    require_columns(materials, 8, "materials");
+    for (size_t i = 0; i < materials.shape(0); ++i)
+        s.materials.push_back({vec_at(materials, i, 0), materials(i, 3), vec_at(materials, i, 4),
+                               materials(i, 7) != 0.0});
+    require_columns(lights, 6, "lights");
+    if (lights.shape(0) > 32) throw std::invalid_argument("at most 32 lights");
+    for (size_t i = 0; i < lights.shape(0); ++i)
+        s.lights.push_back({vec_at(lights, i, 0), vec_at(lights, i, 3) * faults.light_scale});
+    require_columns(camera, 12, "camera");
+    s.camera = Camera::look_at(vec_at(camera, 0, 0), vec_at(camera, 0, 3), vec_at(camera, 0, 6),
+                               camera(0, 9), int(camera(0, 10)), int(camera(0, 11)));
+    require_columns(settings, 7, "settings");
+    s.settings.spp = int(settings(0, 0));
+    s.settings.max_depth = int(settings(0, 1));
+    s.settings.background = vec_at(settings, 0, 2);
+    s.settings.inverse_square = settings(0, 5) != 0.0;
+    s.settings.seed = uint64_t(settings(0, 6));
+    s.faults = faults;
+    s.faults.light_scale = 1.0;  // already applied to the lights above
+    return s;
+}
+
+template <typename T>
+nb::ndarray<nb::numpy, T> to_numpy(const std::vector<T> &v, std::initializer_list<size_t> shape) {
+    auto *copy = new std::vector<T>(v);
+    nb::capsule owner(copy, [](void *p) noexcept { delete static_cast<std::vector<T> *>(p); });
+    return nb::ndarray<nb::numpy, T>(copy->data(), shape, owner);
+}
+
+// Answers a batch of rays: nearest t (inf on a miss), object (-1), kind (-1), normal.
+nb::tuple intersect_batch(const Scene &scene, Rows origins, Rows directions) {
+    size_t n = origins.shape(0);
+    if (origins.shape(1) != 3 || directions.shape(1) != 3 || directions.shape(0) != n)
+        throw std::invalid_argument("origins and directions must both be (N, 3)");
+    std::vector<double> t(n), normal(3 * n);
+    std::vector<int32_t> object(n), kind(n);
+    {
+        nb::gil_scoped_release release;
+        for (size_t i = 0; i < n; ++i) {
+            Ray ray{vec_at(origins, i, 0), vec_at(directions, i, 0)};
+            double th;
+            PrimRef hit;
+            Vec3 nrm{0, 0, 0};
+            if (scene.intersect(ray, Interval{0.0, kInfinity}, th, hit)) {
+                nrm = scene.normal(hit, scene.project(hit, ray.at(th)));
+                object[i] = scene.info_of(hit).object, kind[i] = hit.kind, t[i] = th;
+            } else {
+                object[i] = -1, kind[i] = -1, t[i] = kInfinity;
+            }
+            normal[3 * i] = nrm.x, normal[3 * i + 1] = nrm.y, normal[3 * i + 2] = nrm.z;
+        }
+    }
+    return nb::make_tuple(to_numpy(t, {n}), to_numpy(object, {n}), to_numpy(kind, {n}),
+                          to_numpy(normal, {n, 3}));
+}
+
+}  // namespace
+
+NB_MODULE(_core, m) {
+    m.doc() = "C++ core of the Whitted tracer";
+    nb::class_<Faults>(m, "Faults")
+        .def(nb::init<>())
+        .def_rw("flip_winding", &Faults::flip_winding)
+        .def_rw("no_inverse_square", &Faults::no_inverse_square)
+        .def_rw("half_pixel_camera", &Faults::half_pixel_camera)
+        .def_rw("shadow_ignores_kind", &Faults::shadow_ignores_kind)
+        .def_rw("wrong_cylinder_axis", &Faults::wrong_cylinder_axis)
+        .def_rw("unmirrored_reflection", &Faults::unmirrored_reflection)
+        .def_rw("light_scale", &Faults::light_scale);
+    nb::class_<Scene>(m, "Scene");
+    m.def("make_scene", &make_scene);
+    m.def("intersect", &intersect_batch);
+
+    nb::class_<RenderJob>(m, "RenderJob")
+        .def(nb::init<Scene, int>())
+        .def("start", &RenderJob::start)
+        .def("wait", &RenderJob::wait, nb::call_guard<nb::gil_scoped_release>())
+        .def("cancel", &RenderJob::cancel)
+        .def("cancelled", &RenderJob::cancelled)
+        .def("progress", &RenderJob::progress)
+        .def("outputs", [](const RenderJob &job) {
+            const RenderOutput &o = job.output();
+            size_t h = job.scene().camera.height, w = job.scene().camera.width;
+            return nb::make_tuple(to_numpy(o.image, {h, w, 3}), to_numpy(o.object, {h, w}),
+                                  to_numpy(o.kinds, {h, w}), to_numpy(o.shadowed, {h, w}),
+                                  to_numpy(o.reflected, {h, w}));
+        });
+}

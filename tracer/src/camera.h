@@ -1,0 +1,39 @@
+// Pinhole camera oriented as Mitsuba's look_at: for a camera at (0, 0, -5)
+// looking at the origin with up +y, world +x lands in the LEFT half of the
+// image and +y in the top half; row 0 is the top row.
+#pragma once
+
+#include <cmath>
+
+#include "ray.h"
+
+namespace tracer {
+
+struct Camera {
+    Vec3 position;
+    Vec3 forward, left, up;  // orthonormal frame, Mitsuba's look_at
+    double tan_half_fov_x;   // fov across the image width
+    int width, height;       // pixels
+
+    static Camera look_at(Vec3 position, Vec3 target, Vec3 up_hint, double fov_degrees, int width,
+                          int height) {
+        Camera c;
+        c.position = position;
+        c.forward = normalize(target - position);
+        c.left = normalize(cross(up_hint, c.forward));
+        c.up = cross(c.forward, c.left);
+        c.tan_half_fov_x = std::tan(fov_degrees * M_PI / 360.0);
+        c.width = width;
+        c.height = height;
+        return c;
+    }
+
+    // Ray through film point (fx, fy) in pixels from the top-left corner.
+    Ray generate(double fx, double fy) const {
+        double sx = (1.0 - 2.0 * fx / width) * tan_half_fov_x;  // +: towards `left`
+        double sy = (1.0 - 2.0 * fy / height) * tan_half_fov_x * height / width;
+        return Ray{position, normalize(forward + left * sx + up * sy)};
+    }
+};
+
+}  // namespace tracer

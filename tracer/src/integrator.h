@@ -1,0 +1,22 @@
+// The Whitted integrator: the tutorial's model of direct light from every
+// point light with hard shadows and the Lambert cosine, plus one mirror ray per hit.
+#pragma once
+
+#include <cstdint>
+
+#include "scene.h"
+
+namespace tracer {
+
+// What one camera sample found: its radiance and what the per-pixel masks record.
+struct PathRecord {
+    Vec3 radiance;
+    PrimRef first;           // kind -1 on a miss
+    int first_object = -1;   // scene object of the first hit
+    uint32_t shadowed = 0;   // bit i: light i occluded at the first, front-facing hit
+    bool reflected = false;  // a reflected ray was traced
+};
+
+PathRecord trace_path(const Scene &scene, Ray ray);
+
+}  // namespace tracer

@@ -1,0 +1,86 @@
+// The scene as the core sees it: primitives stored by kind in flat arrays and
+// dispatched by kind (the tutorial's switch, not virtual calls), materials,
+// lights, camera and settings.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "camera.h"
+#include "cylinder.h"
+#include "faults.h"
+#include "plane.h"
+#include "sphere.h"
+#include "triangle.h"
+
+namespace tracer {
+
+// Codes of the primitive kinds; tracer.scene.PRIMITIVE_KINDS lists them in this order.
+enum Kind : int { kSphere = 0, kPlane, kCylinderInfinite, kCylinderFinite, kTriangle, kMesh };
+constexpr int kKindCount = 6;
+
+struct Material {
+    Vec3 color;         // diffuse albedo
+    double k;           // reflectivity
+    Vec3 mirror_color;  // tint of the reflected term
+    bool two_sided;
+};
+
+struct PointLight {
+    Vec3 position;
+    Vec3 intensity;  // radiant intensity per channel: intensity * color
+};
+
+struct Settings {
+    int spp = 64;  // a perfect square
+    int max_depth = 4;
+    Vec3 background;
+    bool inverse_square = true;
+    uint64_t seed = 0;
+};
+
+// Which primitive a hit is on: its kind, its index within that kind's array and,
+// for finite cylinders, the part (side or cap).
+struct PrimRef {
+    int kind = -1;
+    int index = -1;
+    int part = 0;
+};
+
+// Per-primitive attributes shared by every kind.
+struct PrimInfo {
+    int material;
+    int object;  // index of the scene object (a mesh's triangles share one)
+};
+
+struct Scene {
+    std::vector<Sphere> spheres;
+    std::vector<Plane> planes;
+    std::vector<InfiniteCylinder> infinite_cylinders;
+    std::vector<FiniteCylinder> finite_cylinders;
+    std::vector<Triangle> triangles;
+    std::vector<uint8_t> triangle_kinds;  // kTriangle or kMesh
+    // PrimInfo per primitive, one array per kind (triangles and mesh triangles share one).
+    std::vector<PrimInfo> info[kKindCount - 1];
+    std::vector<Material> materials;
+    std::vector<PointLight> lights;
+    Camera camera;
+    Settings settings;
+    Faults faults;
+
+    const PrimInfo &info_of(PrimRef ref) const {
+        return info[ref.kind == kMesh ? kTriangle : ref.kind][ref.index];
+    }
+
+    // Nearest hit in range; returns false on a miss.
+    bool intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit) const;
+
+    // Whether anything blocks the ray within range (any hit, not the nearest).
+    bool occluded(const Ray &ray, Interval range) const;
+
+    // Geometric (unflipped) unit normal, and the hit point moved onto the surface.
+    Vec3 normal(PrimRef ref, Vec3 p) const;
+    Vec3 project(PrimRef ref, Vec3 p) const;
+};
+
+}  // namespace tracer

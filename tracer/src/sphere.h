@@ -1,0 +1,42 @@
+// Sphere: |x - center| = radius; outward normal.
+#pragma once
+
+#include "quadratic.h"
+#include "ray.h"
+
+namespace tracer {
+
+struct Sphere {
+    Vec3 center;
+    double radius;
+
+    // Nearest t in `range` where the ray meets the sphere.
+    bool intersect(const Ray &ray, Interval range, double &t_hit) const {
+        // Step 1: quadratic a t^2 + 2 b t + c with f the origin relative to the centre.
+        Vec3 f = ray.o - center;
+        double a = dot(ray.d, ray.d);
+        double b = dot(f, ray.d);
+        double c = dot(f, f) - radius * radius;
+        // Step 2: discriminant from the ray's closest approach l (Hearn and Baker),
+        // which keeps its precision for far and tiny spheres where b^2 - a c does not.
+        double l = length(f - ray.d * (b / a));
+        double disc = a * (radius - l) * (radius + l);
+        double t0, t1;
+        if (!solve_quadratic(a, b, c, disc, t0, t1)) return false;
+        // Step 3: the nearer root in range, else the farther (origin inside).
+        if (range.contains(t0)) return t_hit = t0, true;
+        if (range.contains(t1)) return t_hit = t1, true;
+        return false;
+    }
+
+    Vec3 normal(Vec3 p) const { return (p - center) / radius; }
+
+    // Moves a computed hit point onto the surface along the radius.
+    Vec3 project(Vec3 p) const {
+        Vec3 r = p - center;
+        double len = length(r);
+        return len > 0 ? center + r * (radius / len) : p;
+    }
+};
+
+}  // namespace tracer
