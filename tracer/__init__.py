@@ -1,0 +1,37 @@
+"""A Whitted ray tracer: the model of the tutorial "Primitives and Multiple Light Sources".
+
+Load a scene, render it, query rays:
+
+>>> import tracer
+>>> scene = tracer.load_scene("scenes/sphere-one-light.toml")  # doctest: +SKIP
+>>> result = tracer.render(scene, spp=16)  # doctest: +SKIP
+>>> tracer.write_image(result.image, "out.png")  # doctest: +SKIP
+"""
+
+from .errors import SceneError
+from .faults import FAULTS
+from .image_io import read_image, write_image
+from .intersect import Hits, intersect
+from .loader import FEATURES, load_scene, parse_scene
+from .render import RenderResult, render
+from .scene import KIND_CODE, PRIMITIVE_KINDS, Scene
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "FAULTS",
+    "FEATURES",
+    "KIND_CODE",
+    "PRIMITIVE_KINDS",
+    "Hits",
+    "RenderResult",
+    "Scene",
+    "SceneError",
+    "intersect",
+    "load_scene",
+    "parse_scene",
+    "read_image",
+    "render",
+    "write_image",
+    "__version__",
+]

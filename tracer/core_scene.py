@@ -1,0 +1,98 @@
+"""Packs a `Scene` into the flat, per-kind arrays the C++ core reads."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from . import _core
+from .faults import core_faults
+from .scene import (
+    KIND_CODE,
+    FiniteCylinder,
+    InfiniteCylinder,
+    Mesh,
+    Plane,
+    Scene,
+    Sphere,
+    Triangle,
+)
+
+_AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def _rows(rows: list[list[float]], cols: int) -> np.ndarray:
+    return np.ascontiguousarray(np.asarray(rows, dtype=np.float64).reshape(-1, cols))
+
+
+def _info(rows: list[list[int]], cols: int) -> np.ndarray:
+    return np.ascontiguousarray(np.asarray(rows, dtype=np.int32).reshape(-1, cols))
+
+
+def build_core_scene(
+    scene: Scene, spp: int | None = None, seed: int = 0, faults: Iterable[str] = ()
+) -> _core.Scene:
+    """The core's copy of `scene`, rendered at `spp` (default: the scene's) with `seed`."""
+    mat_index = {name: i for i, name in enumerate(scene.materials)}
+    prims: dict[type, list] = {k: [] for k in (Sphere, Plane, InfiniteCylinder, FiniteCylinder)}
+    info: dict[type, list] = {k: [] for k in (Sphere, Plane, InfiniteCylinder, FiniteCylinder)}
+    tris: list[np.ndarray] = []
+    tri_info: list[np.ndarray] = []
+    for obj_index, obj in enumerate(scene.objects):
+        m = mat_index[obj.material]
+        if isinstance(obj, Sphere):
+            row = [*obj.center, obj.radius]
+        elif isinstance(obj, Plane):
+            row = [*obj.normal, obj.d]
+        elif isinstance(obj, InfiniteCylinder):
+            row = [*obj.center, obj.radius, _AXES[obj.axis]]
+        elif isinstance(obj, FiniteCylinder):
+            row = [*obj.p0, *obj.p1, obj.radius, float(obj.caps)]
+        else:
+            verts = (
+                np.asarray(obj.vertices, dtype=np.float64)[None]
+                if isinstance(obj, Triangle)
+                else obj.vertices[obj.faces]
+            )
+            assert isinstance(obj, Triangle | Mesh)
+            tris.append(verts.reshape(-1, 9))
+            tri_info.append(np.tile([m, obj_index, KIND_CODE[obj.kind]], (len(verts), 1)))
+            continue
+        prims[type(obj)].append(row)
+        info[type(obj)].append([m, obj_index])
+    materials = [
+        [*mt.color, mt.reflectivity, *mt.mirror_color, mt.two_sided]
+        for mt in scene.materials.values()
+    ]
+    lights = [[*li.position, *(li.intensity * c for c in li.color)] for li in scene.lights]
+    cam = scene.camera
+    settings = scene.render
+    return _core.make_scene(
+        _rows(prims[Sphere], 4),
+        _info(info[Sphere], 2),
+        _rows(prims[Plane], 4),
+        _info(info[Plane], 2),
+        _rows(prims[InfiniteCylinder], 5),
+        _info(info[InfiniteCylinder], 2),
+        _rows(prims[FiniteCylinder], 8),
+        _info(info[FiniteCylinder], 2),
+        np.ascontiguousarray(np.concatenate(tris) if tris else np.zeros((0, 9))),
+        _info(np.concatenate(tri_info) if tri_info else [], 3),
+        _rows(materials, 8),
+        _rows(lights, 6),
+        _rows([[*cam.position, *cam.look_at, *cam.up, cam.fov, cam.width, cam.height]], 12),
+        _rows(
+            [
+                [
+                    spp or settings.spp,
+                    settings.max_depth,
+                    *settings.background,
+                    settings.falloff == "inverse-square",
+                    seed,
+                ]
+            ],
+            7,
+        ),
+        core_faults(faults),
+    )

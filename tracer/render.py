@@ -1,0 +1,104 @@
+"""`render`: the image and per-pixel masks of a scene, from the C++ core."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _core, limits
+from .core_scene import build_core_scene
+from .scene import Scene
+
+# How often the waiting Python thread wakes to report progress and to notice
+# Ctrl-C; well under DESIGN's 2 s stop bound.
+_POLL_SECONDS = 0.05
+# Seeds travel to the core as doubles: integers up to 2^53 are exact.
+MAX_SEED = 2**53 - 1
+
+
+@dataclass(frozen=True, eq=False)
+class RenderResult:
+    """An image and what each pixel saw.
+
+    Attributes
+    ----------
+    image : float32 (H, W, 3), linear sRGB radiance.
+    object : int32 (H, W), the scene object hit by the pixel's central sample, -1 on a miss.
+    kinds : uint8 (H, W), bit `KIND_CODE[k]` where any sample first hit a primitive of kind k.
+    shadowed : uint32 (H, W), bit i where light i was occluded at any sample's first hit.
+    reflected : bool (H, W), where any sample took a reflected ray.
+    """
+
+    image: np.ndarray
+    object: np.ndarray
+    kinds: np.ndarray
+    shadowed: np.ndarray
+    reflected: np.ndarray
+    spp: int
+    seed: int
+    seconds: float
+    faults: tuple[str, ...] = ()
+
+
+def _check_arguments(scene: Scene, spp: int | None, seed: int, threads: int | None) -> int:
+    spp = scene.render.spp if spp is None else spp
+    if not isinstance(spp, int) or not 1 <= spp <= limits.MAX_SPP or math.isqrt(spp) ** 2 != spp:
+        raise ValueError(f"spp must be a perfect square in [1, {limits.MAX_SPP}], got {spp!r}")
+    if not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        raise ValueError(f"seed must be an integer in [0, {MAX_SEED}], got {seed!r}")
+    if threads is not None and (not isinstance(threads, int) or not 1 <= threads <= 1024):
+        raise ValueError(f"threads must be an integer in [1, 1024], got {threads!r}")
+    return spp
+
+
+def render(
+    scene: Scene,
+    spp: int | None = None,
+    threads: int | None = None,
+    seed: int = 0,
+    faults: Iterable[str] = (),
+    progress: Callable[[float], None] | None = None,
+) -> RenderResult:
+    """Render `scene` with the tracer.
+
+    Parameters
+    ----------
+    spp : samples per pixel, a perfect square; default the scene's.
+    threads : worker threads; default all cores. The image does not depend on it.
+    seed : changes the jitter; the same seed gives the same bytes.
+    faults : planted faults (`tracer.faults.FAULTS`), a testing aid only.
+    progress : called with the finished fraction while the render runs.
+
+    A KeyboardInterrupt stops the workers within one tile and is re-raised.
+
+    Examples
+    --------
+    >>> result = render(load_scene("scenes/sphere-one-light.toml"), spp=4)  # doctest: +SKIP
+    >>> result.image.shape
+    (240, 320, 3)
+    """
+    spp = _check_arguments(scene, spp, seed, threads)
+    faults = tuple(faults)
+    core = build_core_scene(scene, spp=spp, seed=seed, faults=faults)
+    job = _core.RenderJob(core, threads or 0)
+    start = time.perf_counter()
+    job.start()
+    try:
+        while not job.wait(_POLL_SECONDS):
+            if progress:
+                progress(job.progress())
+    except BaseException:
+        job.cancel()
+        job.wait(math.inf)
+        raise
+    seconds = time.perf_counter() - start
+    if progress:
+        progress(1.0)
+    image, obj, kinds, shadowed, reflected = job.outputs()
+    return RenderResult(
+        image, obj, kinds, shadowed, reflected.astype(bool), spp, seed, seconds, faults
+    )
