@@ -1,0 +1,52 @@
+"""`tracer render SCENE -o OUT`: render one scene with either renderer."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import tracer
+from tracer.image_io import check_image_path
+
+from ..errors import UsageError
+from ..progress import Progress
+
+RENDERERS = ("tracer", "mitsuba")
+
+
+def render_scene(
+    scene_path: str | Path,
+    output: str | Path,
+    renderer: str = "tracer",
+    spp: int | None = None,
+    seed: int = 0,
+    threads: int | None = None,
+    variant: str | None = None,
+) -> Path:
+    """Render `scene_path` into `output` (.png, .exr or .npy); returns the output path.
+
+    Nothing is written unless the render completes (the file is renamed into place).
+    """
+    try:
+        out = check_image_path(output)
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+    if renderer not in RENDERERS:
+        raise UsageError(f"--renderer: expected one of {', '.join(RENDERERS)}, got '{renderer}'")
+    scene = tracer.load_scene(scene_path)
+    if renderer == "tracer":
+        try:
+            result = tracer.render(
+                scene, spp=spp, seed=seed, threads=threads, progress=Progress("render")
+            )
+        except ValueError as err:
+            raise UsageError(str(err)) from None
+        image, seconds = result.image, result.seconds
+    else:
+        from reference import render_reference
+
+        ref = render_reference(scene, spp=spp, seed=seed, variant=variant)
+        image, seconds = ref.image, ref.seconds
+    tracer.write_image(image, out)
+    h, w = image.shape[:2]
+    print(f"wrote {out} ({w}x{h}, {renderer}, {seconds:.3f} s)")
+    return out
