@@ -1,0 +1,58 @@
+"""Helpers for the tracer's tests: scenes from TOML text, without files."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import pytest
+
+import tracer
+
+BASE = """
+[scene]
+title = "test"
+features = ["sphere"]
+
+[camera]
+position = [0, 0, -5]
+look_at = [0, 0, 0]
+fov = {fov}
+width = {width}
+height = {height}
+
+[render]
+spp = {spp}
+max_depth = {max_depth}
+falloff = "{falloff}"
+background = {background}
+"""
+
+
+def scene_from(
+    body: str,
+    width: int = 33,
+    height: int = 25,
+    spp: int = 1,
+    fov: float = 40.0,
+    max_depth: int = 4,
+    falloff: str = "inverse-square",
+    background: str = "[0, 0, 0]",
+) -> tracer.Scene:
+    """A scene whose header is BASE and whose materials, lights and objects are `body`."""
+    text = BASE.format(
+        width=width,
+        height=height,
+        spp=spp,
+        fov=fov,
+        max_depth=max_depth,
+        falloff=falloff,
+        background=background,
+    )
+    text += textwrap.dedent(body)
+    return tracer.parse_scene(Path("test.toml"), text.encode())
+
+
+@pytest.fixture
+def make_scene():
+    return scene_from

@@ -1,0 +1,42 @@
+"""Image files: formats round-trip, and writes are atomic."""
+
+import numpy as np
+import pytest
+
+import tracer
+from tracer.image_io import srgb_decode, srgb_encode
+
+
+@pytest.mark.parametrize("suffix", [".npy", ".exr"])
+def test_float_formats_keep_the_linear_values(tmp_path, suffix):
+    image = np.random.default_rng(0).uniform(0, 4, (5, 7, 3)).astype(np.float32)
+    tracer.write_image(image, tmp_path / f"a{suffix}")
+    np.testing.assert_array_equal(tracer.read_image(tmp_path / f"a{suffix}"), image)
+
+
+def test_png_is_srgb_encoded_and_clipped(tmp_path):
+    image = np.array([[[0.0, 0.5, 2.0]]], dtype=np.float32)
+    tracer.write_image(image, tmp_path / "a.png")
+    back = tracer.read_image(tmp_path / "a.png")
+    # 8-bit quantisation of the encoded value: half a code step in sRGB.
+    np.testing.assert_allclose(srgb_encode(back), srgb_encode(np.clip(image, 0, 1)), atol=0.5 / 255)
+
+
+def test_srgb_round_trip():
+    x = np.linspace(0, 1, 101)
+    np.testing.assert_allclose(srgb_decode(srgb_encode(x)), x, atol=1e-12)
+
+
+def test_failed_write_leaves_the_old_file_and_no_temporary(tmp_path, monkeypatch):
+    target = tmp_path / "a.npy"
+    target.write_bytes(b"old")
+
+    def broken(image, path):
+        path.write_bytes(b"half")
+        raise RuntimeError("disk full")
+
+    monkeypatch.setitem(tracer.image_io._WRITERS, ".npy", broken)
+    with pytest.raises(RuntimeError):
+        tracer.write_image(np.zeros((2, 2, 3)), target)
+    assert target.read_bytes() == b"old"
+    assert [p.name for p in tmp_path.iterdir()] == ["a.npy"]

@@ -1,0 +1,193 @@
+"""The loader's errors: one test per kind of mistake, each naming file and key."""
+
+from pathlib import Path
+
+import pytest
+
+import tracer
+
+GOOD = """
+[scene]
+title = "t"
+features = ["sphere"]
+
+[camera]
+position = [0, 0, -5]
+look_at = [0, 0, 0]
+fov = 40
+width = 32
+height = 24
+
+[materials.m]
+color = [0.5, 0.5, 0.5]
+
+[[lights]]
+position = [0, 5, -5]
+intensity = 10
+
+[[objects]]
+type = "sphere"
+center = [0, 0, 0]
+radius = 1
+material = "m"
+"""
+
+
+def load(text: str) -> tracer.Scene:
+    return tracer.parse_scene(Path("bad.toml"), text.encode())
+
+
+def test_the_good_scene_loads_with_defaults():
+    scene = load(GOOD)
+    assert scene.camera.up == (0.0, 1.0, 0.0)
+    assert scene.render.spp == 64 and scene.render.max_depth == 4
+    assert scene.render.falloff == "inverse-square"
+    assert scene.lights[0].color == (1.0, 1.0, 1.0)
+    assert scene.materials["m"].reflectivity == 0.0
+
+
+CASES = [
+    # (what is wrong, old text, new text, key named, words in the message)
+    ("toml syntax", "fov = 40", "fov = = 40", "", "TOML syntax error"),
+    (
+        "unknown section",
+        "[camera]",
+        "[camra]\n[camera]",
+        "camra",
+        "unknown key (did you mean 'camera'?)",
+    ),
+    (
+        "unknown key",
+        "radius = 1",
+        "radius = 1\nradus = 2",
+        "objects[0].radus",
+        "did you mean 'radius'",
+    ),
+    ("missing key", "radius = 1\n", "", "objects[0].radius", "missing required key"),
+    ("missing section", "[camera]", "[camera_]", "camera_", "unknown key"),
+    ("wrong type", "radius = 1", 'radius = "one"', "objects[0].radius", "expected a number"),
+    ("nan", "radius = 1", "radius = nan", "objects[0].radius", "finite"),
+    (
+        "infinity",
+        "position = [0, 5, -5]",
+        "position = [0, inf, -5]",
+        "lights[0].position[1]",
+        "finite",
+    ),
+    ("negative radius", "radius = 1", "radius = -1", "objects[0].radius", "[0,"),
+    ("zero radius", "radius = 1", "radius = 0", "objects[0].radius", "positive"),
+    (
+        "albedo above 1",
+        "color = [0.5, 0.5, 0.5]",
+        "color = [0.5, 1.5, 0.5]",
+        "materials.m.color[1]",
+        "[0, 1]",
+    ),
+    ("negative intensity", "intensity = 10", "intensity = -1", "lights[0].intensity", "[0,"),
+    ("zero spp", "[materials.m]", "[render]\nspp = 0\n[materials.m]", "render.spp", "[1,"),
+    (
+        "non-square spp",
+        "[materials.m]",
+        "[render]\nspp = 8\n[materials.m]",
+        "render.spp",
+        "perfect square",
+    ),
+    (
+        "unknown material",
+        'material = "m"',
+        'material = "q"',
+        "objects[0].material",
+        "unknown material 'q'",
+    ),
+    ("unknown feature", '["sphere"]', '["spere"]', "scene.features[0]", "did you mean 'sphere'"),
+    (
+        "unknown type",
+        'type = "sphere"',
+        'type = "sphre"',
+        "objects[0].type",
+        "did you mean 'sphere'",
+    ),
+    ("bad fov", "fov = 40", "fov = 180", "camera.fov", "between 0 and 180"),
+    ("up parallel to view", "fov = 40", "fov = 40\nup = [0, 0, 1]", "camera.up", "parallel"),
+    (
+        "image too large",
+        "width = 32\nheight = 24",
+        "width = 16384\nheight = 16384",
+        "camera",
+        "exceeds the limit",
+    ),
+    (
+        "no lights",
+        "[[lights]]\nposition = [0, 5, -5]\nintensity = 10\n",
+        "",
+        "lights",
+        "at least one",
+    ),
+    (
+        "gate without reason",
+        "[materials.m]",
+        "[gate]\nssim_min = 0.9\n[materials.m]",
+        "gate.reason",
+        "reason",
+    ),
+    ("wrong version", 'title = "t"', 'title = "t"\nversion = 2', "scene.version", "expected 1"),
+]
+
+
+@pytest.mark.parametrize(("what", "old", "new", "key", "words"), CASES, ids=[c[0] for c in CASES])
+def test_each_mistake_names_file_and_key(what, old, new, key, words):
+    assert old in GOOD
+    with pytest.raises(tracer.SceneError) as info:
+        load(GOOD.replace(old, new, 1))
+    err = info.value
+    assert err.file == "bad.toml"
+    assert err.key == key
+    assert words in err.message
+    assert "\n" not in str(err)
+
+
+def _object(body: str) -> str:
+    return GOOD.replace('type = "sphere"\ncenter = [0, 0, 0]\nradius = 1\n', body)
+
+
+def test_zero_plane_normal_is_refused():
+    with pytest.raises(
+        tracer.SceneError, match=r"objects\[0\]\.normal: expected a non-zero normal"
+    ):
+        load(_object('type = "plane"\nnormal = [0, 0, 0]\nd = 0\n'))
+
+
+def test_degenerate_triangle_is_refused():
+    body = 'type = "triangle"\nvertices = [[0, 0, 0], [1, 1, 1], [2, 2, 2]]\n'
+    with pytest.raises(tracer.SceneError, match=r"objects\[0\]\.vertices: degenerate triangle"):
+        load(_object(body))
+
+
+def test_cylinder_needs_axis_or_end_points():
+    with pytest.raises(tracer.SceneError, match=r"objects\[0\]: expected either axis"):
+        load(_object('type = "cylinder"\nradius = 1\n'))
+    with pytest.raises(tracer.SceneError, match=r"objects\[0\]\.axis: expected 'x', 'y' or 'z'"):
+        load(_object('type = "cylinder"\naxis = "w"\ncenter = [0, 0, 0]\nradius = 1\n'))
+    with pytest.raises(
+        tracer.SceneError, match=r"objects\[0\]\.p1: expected a point other than p0"
+    ):
+        load(_object('type = "cylinder"\np0 = [0, 0, 0]\np1 = [0, 0, 0]\nradius = 1\n'))
+
+
+def test_missing_file_and_directory_are_one_line_errors(tmp_path):
+    with pytest.raises(tracer.SceneError, match="cannot read"):
+        tracer.load_scene(tmp_path / "none.toml")
+    with pytest.raises(tracer.SceneError, match="is a directory"):
+        tracer.load_scene(tmp_path)
+
+
+def test_not_utf8_is_refused():
+    with pytest.raises(tracer.SceneError, match="not UTF-8"):
+        tracer.parse_scene(Path("bad.toml"), b"\xff\xfe")
+
+
+def test_every_shipped_scene_loads():
+    scenes = sorted((Path(__file__).parents[2] / "scenes").glob("*.toml"))
+    assert len(scenes) >= 15
+    for path in scenes:
+        tracer.load_scene(path)
