@@ -41,12 +41,48 @@ def _add_validate(sub) -> None:
     p.add_argument("--allow-outside", action="store_true")
 
 
+def _add_compare(sub) -> None:
+    p = sub.add_parser("compare", help="metrics of two images against the default gates")
+    p.add_argument("a")
+    p.add_argument("b")
+    p.add_argument("--exposure", type=float, default=1.0)
+
+
+def _add_conform(sub) -> None:
+    p = sub.add_parser("conform", help="the conformance suite: tracer against Mitsuba")
+    p.add_argument("scenes", nargs="*", help="scene files or folders (default: scenes/)")
+    p.add_argument("--feature", help="only the scenes that declare this feature")
+    p.add_argument("-j", "--jobs", type=int, default=1, help="scenes rendered at once")
+    p.add_argument("--report", help="write the HTML report and results.json into this folder")
+    p.add_argument("--json", help="write the results JSON to this file")
+    p.add_argument("--failures-only", action="store_true", help="report only failing scenes")
+    p.add_argument("--refresh", action="store_true", help="re-render cached references")
+    p.add_argument("--variant", help="Mitsuba variant (default llvm_ad_rgb)")
+    p.add_argument(
+        "--plant-fault",
+        action="append",
+        default=[],
+        metavar="FAULT",
+        help="testing aid: break the tracer on purpose (see tracer.faults)",
+    )
+
+
+def _add_export(sub) -> None:
+    p = sub.add_parser("export", help="write the scene as a Mitsuba XML file")
+    p.add_argument("scene")
+    p.add_argument("-o", "--output", required=True)
+    p.add_argument("--spp", type=int)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="tracer", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"tracer {tracer.__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     _add_render(sub)
     _add_validate(sub)
+    _add_compare(sub)
+    _add_conform(sub)
+    _add_export(sub)
     return parser
 
 
@@ -63,6 +99,33 @@ def _dispatch(args: argparse.Namespace) -> int:
 
         validate(args.scenes, args.allow_outside)
         return EXIT_OK
+    if args.command == "compare":
+        from .commands.compare import compare
+
+        return EXIT_OK if compare(args.a, args.b, args.exposure) else EXIT_GATE_FAILED
+    if args.command == "conform":
+        from .commands.conform import run_conform
+
+        for fault in args.plant_fault:
+            if fault not in tracer.FAULTS:
+                raise UsageError(f"--plant-fault: unknown fault '{fault}'")
+        suite = run_conform(
+            args.scenes,
+            feature=args.feature,
+            jobs=args.jobs,
+            report=args.report,
+            failures_only=args.failures_only,
+            refresh=args.refresh,
+            faults=args.plant_fault,
+            variant=args.variant,
+            json_path=args.json,
+        )
+        return EXIT_OK if suite.passed else EXIT_GATE_FAILED
+    if args.command == "export":
+        from .commands.export import export
+
+        export(args.scene, args.output, args.spp)
+        return EXIT_OK
     raise UsageError(f"unknown command {args.command}")
 
 
@@ -77,6 +140,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("tracer: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except RuntimeError as err:
+        if not _reference_unavailable(err):
+            raise
+        print(f"tracer: error: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+def _reference_unavailable(err: BaseException) -> bool:
+    """Whether `err` says Mitsuba cannot run here (without importing Mitsuba to ask)."""
+    variant = sys.modules.get("reference.variant")
+    return variant is not None and isinstance(err, variant.ReferenceUnavailable)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,21 @@
+"""`tracer export SCENE -o scene.xml`: the scene as a Mitsuba XML file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import tracer
+
+from ..errors import UsageError
+
+
+def export(scene_path: str | Path, output: str | Path, spp: int | None = None) -> Path:
+    """Write the Mitsuba XML equivalent of `scene_path` (meshes as PLY files beside it)."""
+    if Path(output).suffix.lower() != ".xml":
+        raise UsageError(f"{output}: expected a .xml output file")
+    scene = tracer.load_scene(scene_path)
+    from reference import export_xml
+
+    path = export_xml(scene, output, spp=spp)
+    print(f"wrote {path}")
+    return path

@@ -1,0 +1,212 @@
+"""The conformance run: render each scene with both renderers, compare, judge.
+
+A scene passes when its whole image and every feature it declares meet its
+gates. Each feature with a mask of its own (a primitive kind, shadows,
+reflections) is judged inside the union of both renderers' masks, so a failure
+names the feature that broke; a declared feature whose mask is empty in either
+renderer fails. A feature passes the suite only when every scene that
+declares it passes it.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+import tracer
+
+from .feature_masks import feature_mask, has_own_mask
+from .gates import Limits, limits_for
+from .metrics import CLIP_WARNING_FRACTION, ComparisonMaps, Metrics, compare_images
+
+# Mitsuba's samples per pixel in the suite. Anti-aliased edges are the only
+# noisy pixels of a Whitted image; at 256 spp the reference's edge noise is
+# half that of the tracer's default 64, so the comparison measures the tracer.
+REFERENCE_SPP = 256
+# The suite's seed for the tracer; the reference uses its own fixed seed.
+SUITE_SEED = 0
+
+
+@dataclass(frozen=True)
+class FeatureVerdict:
+    feature: str
+    passed: bool
+    metrics: Metrics
+    pixels_tracer: int  # pixels of the feature's mask in the tracer's image
+    pixels_reference: int
+    failures: tuple[str, ...]
+
+
+@dataclass(eq=False)
+class SceneResult:
+    """One scene's verdict, figures and (for the report) images and maps."""
+
+    path: str
+    title: str
+    description: str
+    features: tuple[str, ...]
+    passed: bool
+    limits: Limits
+    exposure: float
+    overall: Metrics
+    verdicts: dict[str, FeatureVerdict]
+    failures: tuple[str, ...]
+    warnings: tuple[str, ...]
+    tracer_seconds: float
+    reference_seconds: float
+    reference_cached: bool
+    reference_variant: str
+    mitsuba_version: str
+    spp: int
+    reference_spp: int
+    faults: tuple[str, ...] = ()
+    images: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+
+    @property
+    def failed_features(self) -> list[str]:
+        return [f for f, v in self.verdicts.items() if not v.passed]
+
+
+def _judge_feature(
+    feature: str, result: tracer.RenderResult, ref, maps: ComparisonMaps, limits: Limits
+) -> FeatureVerdict:
+    mine, theirs = feature_mask(feature, result), feature_mask(feature, ref)
+    union = mine | theirs
+    metrics = maps.metrics(union)
+    failures = []
+    if has_own_mask(feature):
+        for who, mask in (("tracer", mine), ("reference", theirs)):
+            if not mask.any():
+                failures.append(f"{feature}: empty mask in the {who}")
+    failures += [f"{feature}: {f}" for f in limits.failures(metrics)]
+    return FeatureVerdict(
+        feature, not failures, metrics, int(mine.sum()), int(theirs.sum()), tuple(failures)
+    )
+
+
+def _warnings(scene: tracer.Scene, maps: ComparisonMaps) -> list[str]:
+    out = []
+    for who, fraction in zip(("tracer", "reference"), maps.clipped_fraction, strict=True):
+        if fraction > CLIP_WARNING_FRACTION:
+            out.append(
+                f"{fraction:.1%} of the {who}'s pixels clip at exposure {scene.gate.exposure:g}: "
+                "brightness errors there are hidden"
+            )
+    return out
+
+
+def conform_scene(
+    scene: tracer.Scene,
+    spp: int | None = None,
+    reference_spp: int = REFERENCE_SPP,
+    faults: Iterable[str] = (),
+    refresh: bool = False,
+    variant: str | None = None,
+    keep_images: bool = False,
+) -> SceneResult:
+    """Render `scene` with both renderers and judge it against its gates."""
+    from reference import cached_reference
+
+    faults = tuple(faults)
+    result = tracer.render(scene, spp=spp, seed=SUITE_SEED, faults=faults)
+    ref = cached_reference(
+        scene, spp=max(reference_spp, spp or scene.render.spp), variant=variant, refresh=refresh
+    )
+    exposure = scene.gate.exposure
+    maps = compare_images(result.image, ref.image, exposure)
+    limits = limits_for(scene.gate)
+    overall = maps.metrics()
+    failures = [f"image: {f}" for f in limits.failures(overall)]
+    verdicts = {f: _judge_feature(f, result, ref, maps, limits) for f in scene.info.features}
+    for v in verdicts.values():
+        failures += v.failures
+    images = {}
+    if keep_images:
+        images = {
+            "tracer": result.image,
+            "reference": ref.image,
+            "delta_e": maps.delta_e.astype(np.float32),
+            "ssim": maps.ssim.astype(np.float32),
+        }
+    return SceneResult(
+        path=str(scene.path),
+        title=scene.info.title,
+        description=scene.info.description,
+        features=scene.info.features,
+        passed=not failures,
+        limits=limits,
+        exposure=exposure,
+        overall=overall,
+        verdicts=verdicts,
+        failures=tuple(failures),
+        warnings=tuple(_warnings(scene, maps)),
+        tracer_seconds=result.seconds,
+        reference_seconds=ref.seconds,
+        reference_cached=bool(getattr(ref, "from_cache", False)),
+        reference_variant=ref.variant,
+        mitsuba_version=ref.mitsuba_version,
+        spp=result.spp,
+        reference_spp=ref.spp,
+        faults=faults,
+        images=images,
+    )
+
+
+@dataclass(eq=False)
+class SuiteResult:
+    scenes: list[SceneResult]
+    seconds: float
+    faults: tuple[str, ...] = ()
+
+    @property
+    def passed(self) -> bool:
+        return all(s.passed for s in self.scenes)
+
+    def feature_verdicts(self) -> dict[str, dict]:
+        """Per feature: passed (every scene that declares it passes it) and its scenes."""
+        out: dict[str, dict] = {}
+        for s in self.scenes:
+            for f, v in s.verdicts.items():
+                entry = out.setdefault(f, {"passed": True, "scenes": []})
+                entry["scenes"].append(s.path)
+                entry["passed"] = entry["passed"] and v.passed
+        return dict(sorted(out.items()))
+
+
+def select_scenes(paths: Sequence[str | Path], feature: str | None = None) -> list[tracer.Scene]:
+    """Load the scenes (a folder stands for its *.toml) and keep those declaring `feature`."""
+    files: list[Path] = []
+    for p in map(Path, paths):
+        files += sorted(p.glob("*.toml")) if p.is_dir() else [p]
+    scenes = [tracer.load_scene(f) for f in files]
+    if feature is not None:
+        if feature not in tracer.FEATURES:
+            raise ValueError(f"--feature: unknown feature '{feature}'")
+        scenes = [s for s in scenes if feature in s.info.features]
+    return scenes
+
+
+def conform(
+    scenes: Sequence[tracer.Scene],
+    faults: Iterable[str] = (),
+    refresh: bool = False,
+    variant: str | None = None,
+    keep_images: bool = False,
+    on_scene: Callable[[SceneResult], None] | None = None,
+) -> SuiteResult:
+    """Run `conform_scene` over `scenes` in order; `on_scene` sees each result as it comes."""
+    faults = tuple(faults)
+    start = time.perf_counter()
+    results = []
+    for scene in scenes:
+        r = conform_scene(
+            scene, faults=faults, refresh=refresh, variant=variant, keep_images=keep_images
+        )
+        results.append(r)
+        if on_scene:
+            on_scene(r)
+    return SuiteResult(results, time.perf_counter() - start, faults)

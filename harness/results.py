@@ -1,0 +1,158 @@
+"""The one versioned JSON schema that `tracer conform`, the report and `tracer bench` share.
+
+Top level: ``schema`` ("whitted-harness-results"), ``schema_version``, ``kind``
+("conform" or "bench"), ``created`` (UTC, ISO 8601), ``environment`` (tracer
+version and git commit, Mitsuba version and variant, machine), ``faults`` (the
+planted faults of the run, empty for a real one), ``seconds``, then the kind's
+own sections: for "conform", ``passed``, ``scenes`` and ``features``; for
+"bench", ``bench``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import subprocess
+import tempfile
+from dataclasses import asdict
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import tracer
+
+from .conform import SceneResult, SuiteResult
+
+SCHEMA = "whitted-harness-results"
+SCHEMA_VERSION = 1
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def _git_commit() -> str | None:
+    root = Path(__file__).resolve().parents[1]
+    try:
+        out = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() or None
+
+
+def environment(mitsuba_version: str | None = None, variant: str | None = None) -> dict[str, Any]:
+    """What ran: versions, commit and machine, for the header of every result."""
+    return {
+        "tracer_version": tracer.__version__,
+        "git_commit": _git_commit(),
+        "mitsuba_version": mitsuba_version,
+        "mitsuba_variant": variant,
+        "machine": {
+            "cpu": _cpu_model(),
+            "cores": os.cpu_count(),
+            "system": f"{platform.system()} {platform.release()}",
+            "python": platform.python_version(),
+        },
+    }
+
+
+def _finite(x: Any) -> Any:
+    """JSON has no NaN: empty-mask statistics become null."""
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_finite(v) for v in x]
+    return x
+
+
+def scene_record(s: SceneResult) -> dict[str, Any]:
+    return {
+        "path": s.path,
+        "title": s.title,
+        "description": s.description,
+        "features": list(s.features),
+        "passed": s.passed,
+        "failures": list(s.failures),
+        "warnings": list(s.warnings),
+        "gate": {**s.limits.as_dict(), "exposure": s.exposure},
+        "metrics": s.overall.as_dict(),
+        "feature_verdicts": {
+            f: {
+                "passed": v.passed,
+                "pixels_tracer": v.pixels_tracer,
+                "pixels_reference": v.pixels_reference,
+                "failures": list(v.failures),
+                **asdict(v.metrics),
+            }
+            for f, v in s.verdicts.items()
+        },
+        "spp": s.spp,
+        "reference_spp": s.reference_spp,
+        "seconds": {"tracer": s.tracer_seconds, "reference": s.reference_seconds},
+        "reference_cached": s.reference_cached,
+    }
+
+
+def conform_record(suite: SuiteResult) -> dict[str, Any]:
+    """The results of a conformance run as one JSON-ready dict."""
+    first = suite.scenes[0] if suite.scenes else None
+    env = environment(
+        first.mitsuba_version if first else None, first.reference_variant if first else None
+    )
+    return _finite(
+        {
+            "schema": SCHEMA,
+            "schema_version": SCHEMA_VERSION,
+            "kind": "conform",
+            "created": datetime.now(UTC).isoformat(timespec="seconds"),
+            "environment": env,
+            "faults": list(suite.faults),
+            "seconds": suite.seconds,
+            "passed": suite.passed,
+            "counts": {
+                "scenes": len(suite.scenes),
+                "passed": sum(s.passed for s in suite.scenes),
+                "failed": sum(not s.passed for s in suite.scenes),
+            },
+            "scenes": [scene_record(s) for s in suite.scenes],
+            "features": suite.feature_verdicts(),
+        }
+    )
+
+
+def write_json(record: dict[str, Any], path: str | Path) -> Path:
+    """Write `record` atomically (temporary name, then rename)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as f:
+            json.dump(record, f, indent=1, allow_nan=False)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def read_json(path: str | Path) -> dict[str, Any]:
+    """Read a results file, refusing other schemas and versions."""
+    record = json.loads(Path(path).read_text())
+    if record.get("schema") != SCHEMA or record.get("schema_version") != SCHEMA_VERSION:
+        raise ValueError(f"{path}: not a {SCHEMA} v{SCHEMA_VERSION} file")
+    return record
