@@ -1,0 +1,218 @@
+"""The HTML diff report: what a rendering engineer opens when CI goes red.
+
+`write_report` turns a conformance run into a folder: index.html (one page, no
+network, a little plain JavaScript for the slider, filters and keys),
+results.json, and images/ with each scene's two renders, its Delta E and SSIM
+maps and a zoom on its worst region. The folder is built under a temporary
+name and renamed into place, so an old report is replaced whole or not at all.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import json
+import os
+import re
+import shutil
+import tempfile
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from tracer.image_io import srgb_encode
+
+from .colormap import (
+    DELTA_E_SCALE_MAX,
+    SSIM_SCALE_MIN,
+    colour_bar,
+    delta_e_heatmap,
+    ssim_heatmap,
+)
+from .conform import SceneResult, SuiteResult
+from .report_data import MatrixCell, MetricRow, Report, ScenePage
+
+TEMPLATES = Path(__file__).parent / "templates"
+TONE_MAPPING = (
+    "Both renders are multiplied by the scene's exposure, clipped to [0, 1] and "
+    "sRGB-encoded (IEC 61966-2-1), identically for the tracer and Mitsuba."
+)
+# The zoom shows the worst window magnified this many times, pixels kept square.
+ZOOM_FACTOR = 4
+
+
+def _png_bytes(rgb8: np.ndarray) -> bytes:
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(rgb8, "RGB").save(buf, format="PNG", optimize=True)
+    return buf.getvalue()
+
+
+def tone_map(image: np.ndarray, exposure: float) -> np.ndarray:
+    """Linear radiance to displayable 8-bit sRGB, as TONE_MAPPING says."""
+    return np.round(srgb_encode(np.asarray(image, np.float64) * exposure) * 255).astype(np.uint8)
+
+
+def worst_region(delta_e: np.ndarray) -> tuple[int, int, int, int]:
+    """The square window (x, y, w, h) with the highest mean Delta E."""
+    h, w = delta_e.shape
+    size = max(8, min(h, w) // 6)
+    size = min(size, h, w)
+    integral = np.pad(np.nan_to_num(delta_e), ((1, 0), (1, 0))).cumsum(0).cumsum(1)
+    sums = (
+        integral[size:, size:]
+        - integral[:-size, size:]
+        - integral[size:, :-size]
+        + integral[:-size, :-size]
+    )
+    y, x = np.unravel_index(int(np.argmax(sums)), sums.shape)
+    return int(x), int(y), size, size
+
+
+def _zoom(rgb8: np.ndarray, region: tuple[int, int, int, int]) -> np.ndarray:
+    x, y, w, h = region
+    crop = rgb8[y : y + h, x : x + w]
+    return crop.repeat(ZOOM_FACTOR, axis=0).repeat(ZOOM_FACTOR, axis=1)
+
+
+def anchor_of(path: str) -> str:
+    """A permalink id from a scene's file name: letters, digits and dashes."""
+    return re.sub(r"[^a-z0-9-]+", "-", Path(path).stem.lower()).strip("-") or "scene"
+
+
+def _rows(s: SceneResult) -> tuple[MetricRow, ...]:
+    def row(name, m, passed, failures=()):
+        nan_free = {k: (None if v != v else v) for k, v in asdict(m).items()}
+        return MetricRow(name, passed, failures=tuple(failures), **nan_free)
+
+    image_failures = [f for f in s.failures if f.startswith("image:")]
+    rows = [row("whole image", s.overall, not image_failures, image_failures)]
+    rows += [row(f, v.metrics, v.passed, v.failures) for f, v in s.verdicts.items()]
+    return tuple(rows)
+
+
+def _scene_page(s: SceneResult, images_dir: Path) -> ScenePage:
+    anchor = anchor_of(s.path)
+    region = worst_region(s.images["delta_e"])
+    renders = {
+        "tracer": tone_map(s.images["tracer"], s.exposure),
+        "reference": tone_map(s.images["reference"], s.exposure),
+    }
+    pictures = {
+        **renders,
+        "delta_e": delta_e_heatmap(s.images["delta_e"]),
+        "ssim": ssim_heatmap(s.images["ssim"]),
+        "zoom_tracer": _zoom(renders["tracer"], region),
+        "zoom_reference": _zoom(renders["reference"], region),
+    }
+    paths = {}
+    for role, rgb8 in pictures.items():
+        name = f"{anchor}.{role}.png"
+        (images_dir / name).write_bytes(_png_bytes(rgb8))
+        paths[role] = f"images/{name}"
+    return ScenePage(
+        anchor=anchor,
+        path=s.path,
+        title=s.title,
+        description=s.description,
+        features=s.features,
+        passed=s.passed,
+        failures=s.failures,
+        warnings=s.warnings,
+        gate={**s.limits.as_dict(), "exposure": s.exposure},
+        rows=_rows(s),
+        images=paths,
+        size=(renders["tracer"].shape[1], renders["tracer"].shape[0]),
+        worst_region=region,
+        tracer_seconds=s.tracer_seconds,
+        reference_seconds=s.reference_seconds,
+        reference_cached=s.reference_cached,
+        spp=s.spp,
+        reference_spp=s.reference_spp,
+        worst_delta_e=s.overall.delta_e_mean,
+    )
+
+
+def _matrix(scenes: list[SceneResult]) -> dict[str, dict[str, MatrixCell]]:
+    features = sorted({f for s in scenes for f in s.features})
+    matrix: dict[str, dict[str, MatrixCell]] = {f: {} for f in features}
+    for s in scenes:
+        for f in features:
+            v = s.verdicts.get(f)
+            if v is None:
+                matrix[f][anchor_of(s.path)] = MatrixCell("", "")
+            else:
+                worst = f"dE {v.metrics.delta_e_mean:.3f}" if v.metrics.pixels else "empty"
+                matrix[f][anchor_of(s.path)] = MatrixCell("pass" if v.passed else "fail", worst)
+    return matrix
+
+
+def build_report(
+    suite: SuiteResult, record: dict, images_dir: Path, failures_only: bool = False
+) -> Report:
+    """The report's data, writing each scene's images into `images_dir`."""
+    shown = [s for s in suite.scenes if not (failures_only and s.passed)]
+    pages = tuple(_scene_page(s, images_dir) for s in shown)
+    bar = base64.b64encode(_png_bytes(colour_bar())).decode()
+    return Report(
+        created=record["created"],
+        passed=record["counts"]["passed"],
+        failed=record["counts"]["failed"],
+        seconds=suite.seconds,
+        environment=record["environment"],
+        faults=suite.faults,
+        tone_mapping=TONE_MAPPING,
+        features=tuple(sorted({f for s in shown for f in s.features})),
+        matrix=_matrix(shown),
+        feature_passed={f: v["passed"] for f, v in record["features"].items()},
+        scenes=pages,
+        failures_only=failures_only,
+        colour_bar=f"data:image/png;base64,{bar}",
+        delta_e_scale_max=DELTA_E_SCALE_MAX,
+        ssim_scale_min=SSIM_SCALE_MIN,
+        bench=record.get("bench_plots", []),
+    )
+
+
+def render_html(report: Report) -> str:
+    """The page, with every string from a scene file escaped by Jinja2's autoescape."""
+    import jinja2
+
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(TEMPLATES),
+        autoescape=True,
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+    )
+    env.filters["num"] = lambda x, fmt="%.4f": "n/a" if x is None else fmt % x
+    css = (TEMPLATES / "report.css").read_text()
+    js = (TEMPLATES / "report.js").read_text()
+    return env.get_template("report.html.j2").render(r=report, css=css, js=js)
+
+
+def write_report(
+    suite: SuiteResult, record: dict, out_dir: Path, failures_only: bool = False
+) -> Path:
+    """Write the report folder `out_dir` whole; returns the path of its index.html."""
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
+    try:
+        (tmp / "images").mkdir()
+        report = build_report(suite, record, tmp / "images", failures_only)
+        (tmp / "index.html").write_text(render_html(report), encoding="utf-8")
+        (tmp / "results.json").write_text(json.dumps(record, indent=1, allow_nan=False))
+        old = None
+        if out_dir.exists():
+            old = out_dir.with_name(f".{out_dir.name}.old.{os.getpid()}")
+            os.replace(out_dir, old)
+        os.replace(tmp, out_dir)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out_dir / "index.html"

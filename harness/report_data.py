@@ -1,0 +1,72 @@
+"""The report's data model: plain data classes, separate from the HTML template."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class MetricRow:
+    """One line of a scene's metrics table: the image or one feature's mask."""
+
+    name: str
+    passed: bool
+    pixels: int
+    ssim: float | None
+    delta_e_mean: float | None
+    delta_e_p99: float | None
+    delta_e_max: float | None
+    failures: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class ScenePage:
+    anchor: str  # permalink id, from the file name
+    path: str
+    title: str
+    description: str
+    features: tuple[str, ...]
+    passed: bool
+    failures: tuple[str, ...]
+    warnings: tuple[str, ...]
+    gate: dict
+    rows: tuple[MetricRow, ...]
+    images: dict[str, str]  # role -> relative path of a PNG
+    size: tuple[int, int]  # width, height of the renders in pixels
+    worst_region: tuple[int, int, int, int]  # x, y, width, height in pixels
+    tracer_seconds: float
+    reference_seconds: float
+    reference_cached: bool
+    spp: int
+    reference_spp: int
+    worst_delta_e: float
+
+    @property
+    def search_text(self) -> str:
+        return " ".join([self.anchor, self.title, *self.features]).lower()
+
+
+@dataclass(frozen=True)
+class MatrixCell:
+    verdict: str  # "pass", "fail" or "" where the scene does not declare the feature
+    worst: str  # the worst metric, as text
+
+
+@dataclass(frozen=True)
+class Report:
+    created: str
+    passed: int
+    failed: int
+    seconds: float
+    environment: dict
+    faults: tuple[str, ...]
+    tone_mapping: str
+    features: tuple[str, ...]
+    matrix: dict[str, dict[str, MatrixCell]]  # feature -> scene anchor -> cell
+    feature_passed: dict[str, bool]
+    scenes: tuple[ScenePage, ...]
+    failures_only: bool
+    colour_bar: str
+    delta_e_scale_max: float
+    ssim_scale_min: float
+    bench: list[dict] = field(default_factory=list)  # speed-against-error plots (SVG)

@@ -1,0 +1,60 @@
+"""The report's data model, its escaping and its atomic folder."""
+
+import json
+
+import numpy as np
+
+from harness.report import anchor_of, build_report, render_html, worst_region, write_report
+from harness.results import SCHEMA, SCHEMA_VERSION
+
+from .report_fixture import HOSTILE_TITLE, synthetic_suite
+
+
+def test_worst_region_finds_the_planted_difference():
+    de = np.zeros((60, 80))
+    de[40:50, 10:20] = 3.0
+    x, y, w, h = worst_region(de)
+    assert x <= 10 and x + w >= 20 - 1 and y <= 40 and y + h >= 50 - 1
+
+
+def test_anchor_is_safe_for_urls():
+    assert anchor_of("scenes/My Scene<1>.toml") == "my-scene-1"
+
+
+def test_data_model_counts_and_matrix(tmp_path):
+    suite, record = synthetic_suite()
+    report = build_report(suite, record, tmp_path)
+    assert (report.passed, report.failed) == (1, 1)
+    assert report.matrix["sphere"]["good-scene"].verdict == "pass"
+    assert report.matrix["sphere"]["bad-scene"].verdict == "fail"
+    assert {p.name for p in tmp_path.iterdir()} >= {
+        "bad-scene.delta_e.png",
+        "good-scene.tracer.png",
+    }
+
+
+def test_failures_only_leaves_passing_scenes_out(tmp_path):
+    suite, record = synthetic_suite()
+    report = build_report(suite, record, tmp_path, failures_only=True)
+    assert [s.anchor for s in report.scenes] == ["bad-scene"]
+
+
+def test_scene_text_is_escaped(tmp_path):
+    suite, record = synthetic_suite()
+    html = render_html(build_report(suite, record, tmp_path))
+    assert HOSTILE_TITLE not in html
+    assert "&lt;script&gt;window.__pwned = 1&lt;/script&gt;" in html
+    assert "<b>description</b>" not in html
+    assert html.count("<script>") == 1  # ours alone
+
+
+def test_write_report_replaces_the_folder_whole(tmp_path):
+    suite, record = synthetic_suite()
+    out = tmp_path / "report"
+    out.mkdir()
+    (out / "stale.txt").write_text("old")
+    index = write_report(suite, record, out)
+    assert index.exists() and not (out / "stale.txt").exists()
+    results = json.loads((out / "results.json").read_text())
+    assert results["schema"] == SCHEMA and results["schema_version"] == SCHEMA_VERSION
+    assert [p.name for p in tmp_path.iterdir()] == ["report"]  # no temporary left
