@@ -13,6 +13,7 @@ find_package(nanobind CONFIG REQUIRED)
 
 # The core is plain C++: a static library that a C++ test could link alone.
 add_library(tracer_core STATIC
+  tracer/src/bvh.cpp
   tracer/src/scene.cpp
   tracer/src/integrator.cpp
   tracer/src/render.cpp)

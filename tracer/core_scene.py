@@ -31,34 +31,47 @@ def _info(rows: list[list[int]], cols: int) -> np.ndarray:
 
 
 def build_core_scene(
-    scene: Scene, spp: int | None = None, seed: int = 0, faults: Iterable[str] = ()
+    scene: Scene,
+    spp: int | None = None,
+    seed: int = 0,
+    faults: Iterable[str] = (),
+    tutorial_triangles: bool = False,
 ) -> _core.Scene:
-    """The core's copy of `scene`, rendered at `spp` (default: the scene's) with `seed`."""
+    """The core's copy of `scene`, rendered at `spp` (default: the scene's) with `seed`.
+
+    `tutorial_triangles` selects Moller-Trumbore (the tutorial's test) instead of
+    the watertight one, for the hard-case suite.
+    """
     mat_index = {name: i for i, name in enumerate(scene.materials)}
     prims: dict[type, list] = {k: [] for k in (Sphere, Plane, InfiniteCylinder, FiniteCylinder)}
     info: dict[type, list] = {k: [] for k in (Sphere, Plane, InfiniteCylinder, FiniteCylinder)}
-    tris: list[np.ndarray] = []
-    tri_info: list[np.ndarray] = []
+    vertices: list[np.ndarray] = []
+    triangles: list[np.ndarray] = []
+    groups: list[list[int]] = []
+    vertex_count = 0
     for obj_index, obj in enumerate(scene.objects):
         m = mat_index[obj.material]
+        if isinstance(obj, Triangle | Mesh):
+            v, f = (
+                (np.asarray(obj.vertices, np.float64), np.array([[0, 1, 2]], np.int32))
+                if isinstance(obj, Triangle)
+                else (obj.vertices, obj.faces)
+            )
+            group = np.full((len(f), 1), len(groups), np.int32)
+            triangles.append(np.hstack([f.astype(np.int32) + vertex_count, group]))
+            vertices.append(v)
+            vertex_count += len(v)
+            groups.append([m, obj_index, KIND_CODE[obj.kind]])
+            continue
         if isinstance(obj, Sphere):
             row = [*obj.center, obj.radius]
         elif isinstance(obj, Plane):
             row = [*obj.normal, obj.d]
         elif isinstance(obj, InfiniteCylinder):
             row = [*obj.center, obj.radius, _AXES[obj.axis]]
-        elif isinstance(obj, FiniteCylinder):
-            row = [*obj.p0, *obj.p1, obj.radius, float(obj.caps)]
         else:
-            verts = (
-                np.asarray(obj.vertices, dtype=np.float64)[None]
-                if isinstance(obj, Triangle)
-                else obj.vertices[obj.faces]
-            )
-            assert isinstance(obj, Triangle | Mesh)
-            tris.append(verts.reshape(-1, 9))
-            tri_info.append(np.tile([m, obj_index, KIND_CODE[obj.kind]], (len(verts), 1)))
-            continue
+            assert isinstance(obj, FiniteCylinder)
+            row = [*obj.p0, *obj.p1, obj.radius, float(obj.caps)]
         prims[type(obj)].append(row)
         info[type(obj)].append([m, obj_index])
     materials = [
@@ -77,8 +90,10 @@ def build_core_scene(
         _info(info[InfiniteCylinder], 2),
         _rows(prims[FiniteCylinder], 8),
         _info(info[FiniteCylinder], 2),
-        np.ascontiguousarray(np.concatenate(tris) if tris else np.zeros((0, 9))),
-        _info(np.concatenate(tri_info) if tri_info else [], 3),
+        np.ascontiguousarray(np.concatenate(vertices) if vertices else np.zeros((0, 3))),
+        np.ascontiguousarray(np.concatenate(triangles) if triangles else np.zeros((0, 4), np.int32)),
+        _info(groups, 3),
+        tutorial_triangles,
         _rows(materials, 8),
         _rows(lights, 6),
         _rows([[*cam.position, *cam.look_at, *cam.up, cam.fov, cam.width, cam.height]], 12),

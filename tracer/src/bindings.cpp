@@ -31,8 +31,9 @@ void add_info(std::vector<PrimInfo> &dst, const IntRows &info, size_t rows) {
 }
 
 Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_info, Rows icyl,
-                 IntRows icyl_info, Rows fcyl, IntRows fcyl_info, Rows tris, IntRows tri_info,
-                 Rows materials, Rows lights, Rows camera, Rows settings, const Faults &faults) {
+                 IntRows icyl_info, Rows fcyl, IntRows fcyl_info, Rows vertices,
+                 IntRows tri_indices, IntRows groups, bool tutorial_triangles, Rows materials,
+                 Rows lights, Rows camera, Rows settings, const Faults &faults) {
     Scene s;
     require_columns(spheres, 4, "spheres");
     for (size_t i = 0; i < spheres.shape(0); ++i)
@@ -68,13 +69,28 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
         s.finite_cylinders.push_back(c);
     }
     add_info(s.info[kCylinderFinite], fcyl_info, fcyl.shape(0));
-    require_columns(tris, 9, "triangles");
-    for (size_t i = 0; i < tris.shape(0); ++i) {
-        Vec3 v0 = vec_at(tris, i, 0), e1 = vec_at(tris, i, 3) - v0, e2 = vec_at(tris, i, 6) - v0;
-        s.triangles.push_back({v0, e1, e2, normalize(cross(e1, e2))});
-        s.triangle_kinds.push_back(uint8_t(tri_info(i, 2)));
+    require_columns(vertices, 3, "vertices");
+    for (size_t i = 0; i < vertices.shape(0); ++i)
+        s.triangles.vertices.push_back(vec_at(vertices, i, 0));
+    if (tri_indices.shape(1) != 4) throw std::invalid_argument("triangles: wrong column count");
+    for (size_t i = 0; i < tri_indices.shape(0); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            int32_t v = tri_indices(i, c);
+            if (v < 0 || size_t(v) >= vertices.shape(0))
+                throw std::invalid_argument("triangle vertex index out of range");
+            s.triangles.indices.push_back(v);
+        }
+        int32_t g = tri_indices(i, 3);
+        if (g < 0 || size_t(g) >= groups.shape(0))
+            throw std::invalid_argument("triangle group out of range");
+        s.triangles.group.push_back(g);
     }
-    add_info(s.info[kTriangle], tri_info, tris.shape(0));
+    if (groups.shape(1) != 3) throw std::invalid_argument("groups: wrong column count");
+    for (size_t i = 0; i < groups.shape(0); ++i)
+        s.triangles.groups.push_back(TriangleGroup{groups(i, 0), groups(i, 1), groups(i, 2)});
+    s.triangle_test =
+        tutorial_triangles ? TriangleTest::kMollerTrumbore : TriangleTest::kWatertight;
+    s.bvh.build(s.triangles);
     require_columns(materials, 8, "materials");
     for (size_t i = 0; i < materials.shape(0); ++i)
         s.materials.push_back({vec_at(materials, i, 0), materials(i, 3), vec_at(materials, i, 4),

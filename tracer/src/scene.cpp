@@ -18,9 +18,9 @@ bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hi
         if (finite_cylinders[i].intersect_part(ray, range, t, part))
             range.hi = t, hit = {kCylinderFinite, i, part}, found = true;
     }
-    for (int i = 0; i < int(triangles.size()); ++i)
-        if (triangles[i].intersect(ray, range, t))
-            range.hi = t, hit = {triangle_kinds[i], i, 0}, found = true;
+    int tri;
+    if (bvh.intersect(triangles, ray, range, triangle_test, t, tri))
+        range.hi = t, hit = {triangles.groups[triangles.group[tri]].kind, tri, 0}, found = true;
     if (found) t_hit = range.hi;
     return found;
 }
@@ -40,9 +40,7 @@ bool Scene::occluded(const Ray &ray, Interval range) const {
     if (skip != kCylinderFinite)
         for (const auto &c : finite_cylinders)
             if (c.intersect(ray, range, t)) return true;
-    for (int i = 0; i < int(triangles.size()); ++i)
-        if (triangle_kinds[i] != skip && triangles[i].intersect(ray, range, t)) return true;
-    return false;
+    return bvh.occluded(triangles, ray, range, triangle_test, skip);
 }
 
 Vec3 Scene::normal(PrimRef ref, Vec3 p) const {
@@ -56,7 +54,7 @@ Vec3 Scene::normal(PrimRef ref, Vec3 p) const {
         case kCylinderFinite:
             return finite_cylinders[ref.index].normal(p, ref.part);
         default: {
-            Vec3 n = triangles[ref.index].normal(p);
+            Vec3 n = triangles.normal(ref.index);
             return faults.flip_winding ? -n : n;
         }
     }
@@ -73,7 +71,7 @@ Vec3 Scene::project(PrimRef ref, Vec3 p) const {
         case kCylinderFinite:
             return finite_cylinders[ref.index].project(p, ref.part);
         default:
-            return triangles[ref.index].project(p);
+            return triangles.project(ref.index, p);
     }
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bvh.h"
 #include "camera.h"
 #include "cylinder.h"
 #include "faults.h"
@@ -58,18 +59,23 @@ struct Scene {
     std::vector<Plane> planes;
     std::vector<InfiniteCylinder> infinite_cylinders;
     std::vector<FiniteCylinder> finite_cylinders;
-    std::vector<Triangle> triangles;
-    std::vector<uint8_t> triangle_kinds;  // kTriangle or kMesh
-    // PrimInfo per primitive, one array per kind (triangles and mesh triangles share one).
-    std::vector<PrimInfo> info[kKindCount - 1];
+    TriangleSet triangles;  // explicit triangles and meshes, in one BVH
+    Bvh bvh;
+    TriangleTest triangle_test = TriangleTest::kWatertight;
+    // PrimInfo per analytic primitive, one array per kind; triangles carry theirs in groups.
+    std::vector<PrimInfo> info[kCylinderFinite + 1];
     std::vector<Material> materials;
     std::vector<PointLight> lights;
     Camera camera;
     Settings settings;
     Faults faults;
 
-    const PrimInfo &info_of(PrimRef ref) const {
-        return info[ref.kind == kMesh ? kTriangle : ref.kind][ref.index];
+    PrimInfo info_of(PrimRef ref) const {
+        if (ref.kind == kTriangle || ref.kind == kMesh) {
+            const TriangleGroup &g = triangles.groups[triangles.group[ref.index]];
+            return {g.material, g.object};
+        }
+        return info[ref.kind][ref.index];
     }
 
     // Nearest hit in range; returns false on a miss.

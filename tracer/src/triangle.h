@@ -1,40 +1,104 @@
-// Triangle by Moller and Trumbore (1997), one-sided by its normal but never culled.
+// Triangles, stored as indices into one shared vertex array so that triangles
+// sharing an edge test it with the same numbers (what makes a mesh watertight).
+// One-sided by their normal (v2 - v1) x (v3 - v1), but never culled.
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "ray.h"
 
 namespace tracer {
 
-struct Triangle {
-    Vec3 v0, e1, e2;  // first vertex and the edges v1 - v0, v2 - v0
-    Vec3 n;           // unit (v1 - v0) x (v2 - v0): the tutorial's (V1 - V2) x (V1 - V3)
+// A ray prepared once for the watertight test of Woop, Benthin and Wald (2013):
+// the axis kz of the largest direction component and the shear that maps the
+// direction onto +z.
+struct ShearedRay {
+    int kx, ky, kz;
+    double sx, sy, sz;
 
-    bool intersect(const Ray &ray, Interval range, double &t_hit) const {
-        // Step 1: determinant; zero when the ray is parallel to the triangle's plane.
-        Vec3 p = cross(ray.d, e2);
-        double det = dot(e1, p);
-        if (det == 0.0) return false;
-        double inv_det = 1.0 / det;
-        // Step 2: barycentric u, v, rejected outside the triangle.
-        Vec3 s = ray.o - v0;
-        double u = dot(s, p) * inv_det;
-        if (u < 0.0 || u > 1.0) return false;
-        Vec3 q = cross(s, e1);
-        double v = dot(ray.d, q) * inv_det;
-        if (v < 0.0 || u + v > 1.0) return false;
-        // Step 3: distance; negative t is behind the origin (the tutorial's warning).
-        double t = dot(e2, q) * inv_det;
-        if (!range.contains(t)) return false;
-        t_hit = t;
-        return true;
+    explicit ShearedRay(const Ray &ray) {
+        Vec3 a{std::fabs(ray.d.x), std::fabs(ray.d.y), std::fabs(ray.d.z)};
+        kz = a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2);
+        kx = (kz + 1) % 3;
+        ky = (kx + 1) % 3;
+        if (ray.d[kz] < 0.0) std::swap(kx, ky);  // keep the winding of the sheared triangle
+        sx = ray.d[kx] / ray.d[kz];
+        sy = ray.d[ky] / ray.d[kz];
+        sz = 1.0 / ray.d[kz];
+    }
+};
+
+// Watertight ray-triangle test: edge functions of the triangle's vertices in
+// the ray's sheared frame, so a ray through a shared edge or vertex is counted
+// by at least one of the triangles meeting there.
+inline bool intersect_watertight(const Ray &ray, const ShearedRay &s, Vec3 v0, Vec3 v1, Vec3 v2,
+                                 Interval range, double &t_hit) {
+    // Step 1: vertices relative to the origin, sheared so the ray runs along +z.
+    Vec3 a = v0 - ray.o, b = v1 - ray.o, c = v2 - ray.o;
+    double ax = a[s.kx] - s.sx * a[s.kz], ay = a[s.ky] - s.sy * a[s.kz];
+    double bx = b[s.kx] - s.sx * b[s.kz], by = b[s.ky] - s.sy * b[s.kz];
+    double cx = c[s.kx] - s.sx * c[s.kz], cy = c[s.ky] - s.sy * c[s.kz];
+    // Step 2: the edge functions; mixed signs mean the ray passes outside.
+    double u = cx * by - cy * bx, v = ax * cy - ay * cx, w = bx * ay - by * ax;
+    if ((u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0)) return false;
+    double det = u + v + w;
+    if (det == 0.0) return false;  // ray in the triangle's plane, or a degenerate triangle
+    // Step 3: the distance, scaled by det until the final division.
+    double t = (u * s.sz * a[s.kz] + v * s.sz * b[s.kz] + w * s.sz * c[s.kz]) / det;
+    if (!range.contains(t)) return false;
+    t_hit = t;
+    return true;
+}
+
+// The tutorial's algorithm, Moller and Trumbore (1997), kept for the hard-case
+// suite to show where it fails (rays through shared edges and vertices).
+inline bool intersect_moller_trumbore(const Ray &ray, Vec3 v0, Vec3 v1, Vec3 v2, Interval range,
+                                      double &t_hit) {
+    Vec3 e1 = v1 - v0, e2 = v2 - v0;
+    Vec3 p = cross(ray.d, e2);
+    double det = dot(e1, p);
+    if (det == 0.0) return false;
+    double inv_det = 1.0 / det;
+    Vec3 sv = ray.o - v0;
+    double u = dot(sv, p) * inv_det;
+    if (u < 0.0 || u > 1.0) return false;
+    Vec3 q = cross(sv, e1);
+    double v = dot(ray.d, q) * inv_det;
+    if (v < 0.0 || u + v > 1.0) return false;
+    double t = dot(e2, q) * inv_det;  // negative t is behind the origin (the tutorial's warning)
+    if (!range.contains(t)) return false;
+    t_hit = t;
+    return true;
+}
+
+// Which material, scene object and kind (triangle or mesh) a group of triangles has.
+struct TriangleGroup {
+    int material;
+    int object;
+    int kind;
+};
+
+struct TriangleSet {
+    std::vector<Vec3> vertices;
+    std::vector<int32_t> indices;  // 3 per triangle
+    std::vector<int32_t> group;    // per triangle, into `groups`
+    std::vector<TriangleGroup> groups;
+
+    size_t size() const { return group.size(); }
+    Vec3 vertex(size_t tri, int corner) const { return vertices[indices[3 * tri + corner]]; }
+
+    Vec3 normal(size_t tri) const {
+        Vec3 v0 = vertex(tri, 0);
+        return normalize(cross(vertex(tri, 1) - v0, vertex(tri, 2) - v0));
     }
 
-    Vec3 normal(Vec3) const { return n; }
-
     // Moves a point onto the triangle's plane.
-    Vec3 project(Vec3 p) const { return p - n * dot(n, p - v0); }
+    Vec3 project(size_t tri, Vec3 p) const {
+        Vec3 n = normal(tri);
+        return p - n * dot(n, p - vertex(tri, 0));
+    }
 };
 
 }  // namespace tracer

@@ -1,0 +1,236 @@
+#include "bvh.h"
+
+#include <algorithm>
+#include <array>
+#include <cfloat>
+#include <cmath>
+#include <numeric>
+
+namespace tracer {
+
+namespace {
+
+struct Box {
+    Vec3 lo{kInfinity, kInfinity, kInfinity}, hi{-kInfinity, -kInfinity, -kInfinity};
+
+    void add(Vec3 p) {
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    void add(const Box &b) {
+        add(b.lo);
+        add(b.hi);
+    }
+    double area() const {
+        Vec3 e = hi - lo;
+        if (!(e.x >= 0)) return 0.0;
+        return 2.0 * (e.x * e.y + e.y * e.z + e.z * e.x);
+    }
+};
+
+float round_down(double x) {
+    float f = float(x);
+    return double(f) > x ? std::nextafter(f, -FLT_MAX) : f;
+}
+float round_up(double x) {
+    float f = float(x);
+    return double(f) < x ? std::nextafter(f, FLT_MAX) : f;
+}
+
+struct Builder {
+    const TriangleSet &tris;
+    std::vector<Box> boxes;
+    std::vector<Vec3> centroids;
+    std::vector<int32_t> order;
+    std::vector<BvhNode> nodes;
+
+    explicit Builder(const TriangleSet &t) : tris(t) {
+        size_t n = tris.size();
+        boxes.resize(n);
+        centroids.resize(n);
+        order.resize(n);
+        std::iota(order.begin(), order.end(), 0);
+        for (size_t i = 0; i < n; ++i) {
+            for (int c = 0; c < 3; ++c) boxes[i].add(tris.vertex(i, c));
+            centroids[i] = (boxes[i].lo + boxes[i].hi) * 0.5;
+        }
+    }
+
+    void set_bounds(BvhNode &node, const Box &b) {
+        for (int a = 0; a < 3; ++a)
+            node.lo[a] = round_down(b.lo[a]), node.hi[a] = round_up(b.hi[a]);
+    }
+
+    // Best SAH split of order[begin, end): returns false when a leaf is cheaper.
+    bool find_split(int begin, int end, const Box &bounds, int &axis, double &plane) {
+        Box cb;
+        for (int i = begin; i < end; ++i) cb.add(centroids[order[i]]);
+        Vec3 extent = cb.hi - cb.lo;
+        axis = extent.x > extent.y ? (extent.x > extent.z ? 0 : 2) : (extent.y > extent.z ? 1 : 2);
+        double lo = cb.lo[axis], width = extent[axis];
+        if (!(width > 0.0)) return false;  // all centroids coincide: no plane separates them
+        // Step 1: bin the triangles by centroid.
+        std::array<Box, Bvh::kBins> bin_box;
+        std::array<int, Bvh::kBins> bin_count{};
+        auto bin_of = [&](int tri) {
+            int b = int((centroids[tri][axis] - lo) / width * Bvh::kBins);
+            return std::clamp(b, 0, Bvh::kBins - 1);
+        };
+        for (int i = begin; i < end; ++i) {
+            int b = bin_of(order[i]);
+            bin_count[b]++;
+            bin_box[b].add(boxes[order[i]]);
+        }
+        // Step 2: sweep from the right to get the cost of every split plane.
+        std::array<double, Bvh::kBins> right_cost{};
+        Box acc;
+        int count = 0;
+        for (int b = Bvh::kBins - 1; b > 0; --b) {
+            acc.add(bin_box[b]);
+            count += bin_count[b];
+            right_cost[b] = acc.area() * count;
+        }
+        acc = Box();
+        count = 0;
+        double best = kInfinity;
+        int best_bin = -1;
+        for (int b = 0; b < Bvh::kBins - 1; ++b) {
+            acc.add(bin_box[b]);
+            count += bin_count[b];
+            double cost = acc.area() * count + right_cost[b + 1];
+            if (count > 0 && count < end - begin && cost < best) best = cost, best_bin = b;
+        }
+        // Step 3: split only if cheaper than intersecting every triangle (unit costs).
+        double leaf_cost = bounds.area() * (end - begin);
+        if (best_bin < 0 || (best >= leaf_cost && end - begin <= Bvh::kMaxLeafSize)) return false;
+        plane = lo + width * (best_bin + 1) / Bvh::kBins;
+        return true;
+    }
+
+    int build(int begin, int end, int depth) {
+        int index = int(nodes.size());
+        nodes.push_back({});
+        Box bounds;
+        for (int i = begin; i < end; ++i) bounds.add(boxes[order[i]]);
+        set_bounds(nodes[index], bounds);
+        int axis = 0;
+        double plane = 0.0;
+        bool split = end - begin > 1 && depth < Bvh::kMaxDepth &&
+                     find_split(begin, end, bounds, axis, plane);
+        int mid = begin;
+        if (split) {
+            mid = int(std::partition(order.begin() + begin, order.begin() + end,
+                                     [&](int t) { return centroids[t][axis] < plane; }) -
+                      order.begin());
+            split = mid > begin && mid < end;
+        }
+        if (!split && end - begin > 0xffff) {  // a leaf's count must fit: split in the middle
+            mid = (begin + end) / 2;
+            split = true;
+        }
+        if (!split) {
+            nodes[index].first = begin;
+            nodes[index].count = uint16_t(end - begin);
+            return index;
+        }
+        build(begin, mid, depth + 1);
+        int second = build(mid, end, depth + 1);
+        nodes[index].first = second;
+        nodes[index].count = 0;
+        nodes[index].axis = uint16_t(axis);
+        return index;
+    }
+};
+
+}  // namespace
+
+void Bvh::build(TriangleSet &tris) {
+    nodes_.clear();
+    if (tris.size() == 0) return;
+    Builder b(tris);
+    b.build(0, int(tris.size()), 0);
+    // Put the triangles in leaf order so each leaf is a contiguous range.
+    std::vector<int32_t> indices(tris.indices.size()), group(tris.group.size());
+    for (size_t i = 0; i < b.order.size(); ++i) {
+        int src = b.order[i];
+        for (int c = 0; c < 3; ++c) indices[3 * i + c] = tris.indices[3 * src + c];
+        group[i] = tris.group[src];
+    }
+    tris.indices.swap(indices);
+    tris.group.swap(group);
+    nodes_ = std::move(b.nodes);
+    nodes_.shrink_to_fit();
+}
+
+namespace {
+
+// Slab test against float bounds in double precision. fmin/fmax drop the NaN of
+// 0 * inf (an origin on a slab of a box the ray runs parallel to) as inside.
+inline bool hit_box(const BvhNode &n, Vec3 o, Vec3 inv, Interval range) {
+    double t0 = range.lo, t1 = range.hi;
+    for (int a = 0; a < 3; ++a) {
+        double near = (double(n.lo[a]) - o[a]) * inv[a];
+        double far = (double(n.hi[a]) - o[a]) * inv[a];
+        t0 = std::fmax(t0, std::fmin(near, far));
+        t1 = std::fmin(t1, std::fmax(near, far));
+    }
+    // Widened by a few ulps so the rounding of the two products never drops a box
+    // the ray grazes (pbrt-v4's 1 + 2 gamma(3) argument, in double).
+    return t0 <= t1 * (1.0 + 4.0 * DBL_EPSILON);
+}
+
+}  // namespace
+
+template <bool kAnyHit>
+bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, TriangleTest test,
+                   int skip_kind, int &tri) const {
+    if (nodes_.empty()) return false;
+    Vec3 inv{1.0 / ray.d.x, 1.0 / ray.d.y, 1.0 / ray.d.z};
+    ShearedRay sheared(ray);
+    bool found = false;
+    int stack[kMaxDepth + 4];
+    int top = 0;
+    int node = 0;
+    for (;;) {
+        const BvhNode &n = nodes_[node];
+        if (hit_box(n, ray.o, inv, range)) {
+            if (n.count > 0) {
+                for (int i = n.first; i < n.first + n.count; ++i) {
+                    if (kAnyHit && tris.groups[tris.group[i]].kind == skip_kind) continue;
+                    Vec3 v0 = tris.vertex(i, 0), v1 = tris.vertex(i, 1), v2 = tris.vertex(i, 2);
+                    double t;
+                    bool hit = test == TriangleTest::kWatertight
+                                   ? intersect_watertight(ray, sheared, v0, v1, v2, range, t)
+                                   : intersect_moller_trumbore(ray, v0, v1, v2, range, t);
+                    if (!hit) continue;
+                    if (kAnyHit) return true;
+                    range.hi = t, tri = i, found = true;
+                }
+            } else {
+                // Visit the child on the ray's near side first.
+                bool second_first = ray.d[n.axis] < 0.0;
+                stack[top++] = second_first ? node + 1 : n.first;
+                node = second_first ? n.first : node + 1;
+                continue;
+            }
+        }
+        if (top == 0) break;
+        node = stack[--top];
+    }
+    return found;
+}
+
+bool Bvh::intersect(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,
+                    double &t_hit, int &tri) const {
+    if (!traverse<false>(tris, ray, range, test, -1, tri)) return false;
+    t_hit = range.hi;
+    return true;
+}
+
+bool Bvh::occluded(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,
+                   int skip_kind) const {
+    int tri;
+    return traverse<true>(tris, ray, range, test, skip_kind, tri);
+}
+
+}  // namespace tracer
