@@ -1,0 +1,181 @@
+"""A cache of reference renders on disk, outside git, safe for parallel workers.
+
+An entry is one `.npz` file named by a sha256 key over everything that changes
+a reference image: the scene file's bytes, every mesh file's bytes, the scene
+model as loaded (so a loader default change is a miss too), spp, seed, sampler,
+the Mitsuba version and variant, and `REFERENCE_CODE_VERSION`, a hash of this
+package's own source. Entries are written to a temporary file in the cache
+folder and moved into place with `os.replace`, so a reader sees a whole entry or
+none; two workers racing on one key both write the same image and either wins.
+Each entry stores a sha256 of its arrays; a damaged entry is reported with a
+warning and rendered again.
+
+| setting            | meaning                                  | default                  |
+|--------------------|------------------------------------------|--------------------------|
+| `TRACER_CACHE_DIR` | environment variable: the cache folder    | `<repo>/.cache/reference`|
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+import warnings
+import zipfile
+from dataclasses import fields
+from pathlib import Path
+
+import mitsuba as mi
+import numpy as np
+
+from reference.render import ReferenceRender, render_reference
+from reference.variant import choose_variant
+from tracer.scene import Mesh, Scene
+
+CACHE_ENV = "TRACER_CACHE_DIR"
+# Bump when the entry layout changes, so old entries are misses, not errors.
+ENTRY_FORMAT = 1
+_ARRAYS = ("image", "kinds", "shadowed", "reflected")
+_PACKAGE = Path(__file__).resolve().parent
+
+
+def _code_version() -> str:
+    digest = hashlib.sha256()
+    for path in sorted(_PACKAGE.glob("*.py")):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
+
+
+REFERENCE_CODE_VERSION = _code_version()
+
+
+def cache_dir() -> Path:
+    """The cache folder: `$TRACER_CACHE_DIR`, else `.cache/reference` in the checkout or cwd."""
+    if os.environ.get(CACHE_ENV):
+        return Path(os.environ[CACHE_ENV])
+    root = _PACKAGE.parent
+    base = root if (root / "pyproject.toml").exists() else Path.cwd()
+    return base / ".cache" / "reference"
+
+
+def _mesh_bytes(scene: Scene, mesh: Mesh) -> bytes:
+    path = mesh.file if mesh.file.is_absolute() else scene.path.parent / mesh.file
+    try:
+        return path.read_bytes()
+    except OSError:
+        # A mesh built in code has no file: its arrays are its content.
+        return np.ascontiguousarray(mesh.vertices).tobytes() + mesh.faces.tobytes()
+
+
+def _model_text(scene: Scene) -> str:
+    """The loaded model, minus mesh arrays (hashed from their files)."""
+    objects = [
+        f"Mesh({o.file}, {o.material}, {o.dropped})" if isinstance(o, Mesh) else repr(o)
+        for o in scene.objects
+    ]
+    parts = [scene.camera, scene.render, sorted(scene.materials.items()), scene.lights, objects]
+    return repr(parts)
+
+
+def cache_key(scene: Scene, spp: int, seed: int, sampler: str, variant: str) -> str:
+    """The sha256 key of a reference render (hex)."""
+    digest = hashlib.sha256()
+
+    def add(label: str, data: bytes) -> None:
+        digest.update(f"{label}:{len(data)}:".encode() + data)
+
+    add("format", str(ENTRY_FORMAT).encode())
+    add("scene", scene.source)
+    for mesh in (o for o in scene.objects if isinstance(o, Mesh)):
+        add("mesh", _mesh_bytes(scene, mesh))
+    add("model", _model_text(scene).encode())
+    add("render", f"{spp}|{seed}|{sampler}|{mi.__version__}|{variant}".encode())
+    add("code", REFERENCE_CODE_VERSION.encode())
+    return digest.hexdigest()
+
+
+def _checksum(arrays: dict[str, np.ndarray]) -> str:
+    digest = hashlib.sha256()
+    for name in _ARRAYS:
+        a = np.ascontiguousarray(arrays[name])
+        digest.update(f"{name}|{a.dtype.str}|{a.shape}|".encode() + a.tobytes())
+    return digest.hexdigest()
+
+
+def _write(path: Path, ref: ReferenceRender) -> None:
+    arrays = {name: getattr(ref, name) for name in _ARRAYS}
+    meta = {f.name: getattr(ref, f.name) for f in fields(ref) if f.name not in _ARRAYS}
+    meta["from_cache"] = False
+    meta["sha256"] = _checksum(arrays)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem[:16], suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            np.savez(handle, meta=np.array(json.dumps(meta)), **arrays)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+class CorruptEntry(Exception):
+    """A cache entry that cannot be read back whole."""
+
+
+def _read(path: Path) -> ReferenceRender:
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {name: data[name] for name in _ARRAYS}
+            meta = json.loads(str(data["meta"]))
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+        raise CorruptEntry(f"{type(exc).__name__}: {exc}") from exc
+    if meta.pop("sha256", None) != _checksum(arrays):
+        raise CorruptEntry("checksum mismatch")
+    meta["from_cache"] = True
+    return ReferenceRender(**arrays, **meta)
+
+
+def cached_reference(
+    scene: Scene,
+    spp: int | None = None,
+    seed: int = 0,
+    sampler: str = "stratified",
+    variant: str | None = None,
+    refresh: bool = False,
+) -> ReferenceRender:
+    """`render_reference`, through the on-disk cache.
+
+    Parameters
+    ----------
+    scene, spp, seed, sampler, variant
+        As for `reference.render_reference`.
+    refresh
+        Render again and overwrite the entry even when it is cached.
+
+    Returns
+    -------
+    ReferenceRender
+        With `from_cache` True when it was read from disk.
+
+    Examples
+    --------
+    >>> ref = cached_reference(scene, spp=64)  # doctest: +SKIP
+    """
+    variant = choose_variant(variant)
+    spp = int(spp or scene.render.spp)
+    path = cache_dir() / f"{cache_key(scene, spp, seed, sampler, variant)}.npz"
+    if path.exists() and not refresh:
+        try:
+            return _read(path)
+        except CorruptEntry as exc:
+            warnings.warn(
+                f"corrupt reference cache entry {path} ({exc}); rendering it again",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+    ref = render_reference(scene, spp, seed, sampler, variant)
+    _write(path, ref)
+    return ref

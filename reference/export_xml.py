@@ -1,0 +1,174 @@
+"""The scene as a Mitsuba 3 XML file, the same scene `scene_to_dict` builds.
+
+Triangles and meshes are written as binary PLY files beside the XML and loaded
+with the `ply` plugin with `face_normals = true` (without it Mitsuba would
+compute smooth vertex normals, which the model does not have). Where stock
+Mitsuba computes the model exactly (no reflection, inverse-square falloff) the
+integrator is `path` with `max_depth = 2`, so the file renders in plain
+Mitsuba; otherwise it names the project's Python plugin `whitted_ref`, which
+must be registered (`reference.integrator.register()`) before loading. Every
+file is written to a temporary name and moved into place.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import mitsuba as mi
+import numpy as np
+
+from reference.convert import MeshData, scene_to_dict, whitted_dict
+from reference.variant import choose_variant
+from tracer.scene import Scene
+
+XML_VERSION = "3.0.0"
+# Stock `path` at max_depth 2 is direct light only: Mitsuba's depth counts one more.
+STOCK_PATH = {"type": "path", "max_depth": 2}
+_TAG = {
+    "perspective": "sensor",
+    "hdrfilm": "film",
+    "box": "rfilter",
+    "stratified": "sampler",
+    "independent": "sampler",
+    "multijitter": "sampler",
+    "point": "emitter",
+    "sphere": "shape",
+    "cylinder": "shape",
+    "disk": "shape",
+    "rectangle": "shape",
+    "ply": "shape",
+    "diffuse": "bsdf",
+    "conductor": "bsdf",
+    "blendbsdf": "bsdf",
+    "twosided": "bsdf",
+    "path": "integrator",
+    "whitted_ref": "integrator",
+}
+
+
+def _numbers(values) -> str:
+    return ", ".join(repr(float(v)) for v in values)
+
+
+def _property(parent: ET.Element, name: str, value, top: bool) -> None:
+    if isinstance(value, dict) and value.get("type") == "rgb":
+        ET.SubElement(parent, "rgb", name=name, value=_numbers(value["value"]))
+    elif isinstance(value, dict):
+        _plugin(parent, name, value, top)
+    elif isinstance(value, mi.ScalarTransform4f):
+        rows = np.array(value.matrix, dtype=float).ravel()
+        ET.SubElement(ET.SubElement(parent, "transform", name=name), "matrix", value=_numbers(rows))
+    elif isinstance(value, bool):
+        ET.SubElement(parent, "boolean", name=name, value=str(value).lower())
+    elif isinstance(value, int):
+        ET.SubElement(parent, "integer", name=name, value=str(value))
+    elif isinstance(value, float):
+        ET.SubElement(parent, "float", name=name, value=repr(value))
+    elif isinstance(value, str):
+        ET.SubElement(parent, "string", name=name, value=value)
+    elif isinstance(value, list | tuple) and len(value) == 3:
+        ET.SubElement(parent, "point", name=name, value=_numbers(value))
+    else:
+        raise TypeError(f"cannot write {name}={value!r} as Mitsuba XML")
+
+
+def _plugin(parent: ET.Element, key: str, spec: dict, top: bool) -> None:
+    # Scene children keep their key as id (the integrator finds shapes by id).
+    attributes = {"type": spec["type"], ("id" if top else "name"): key}
+    element = ET.SubElement(parent, _TAG[spec["type"]], attributes)
+    for name, value in spec.items():
+        if name != "type":
+            _property(element, name, value, top=False)
+
+
+def write_ply(path: Path, vertices: np.ndarray, faces: np.ndarray) -> None:
+    """Write a binary little-endian PLY (float xyz, int vertex_indices), atomically."""
+    header = (
+        "ply\nformat binary_little_endian 1.0\n"
+        f"element vertex {len(vertices)}\n"
+        "property float x\nproperty float y\nproperty float z\n"
+        f"element face {len(faces)}\n"
+        "property list uchar int vertex_indices\nend_header\n"
+    )
+    rows = np.zeros(len(faces), dtype=[("n", "u1"), ("v", "<i4", (3,))])
+    rows["n"], rows["v"] = 3, faces
+    body = np.ascontiguousarray(vertices, dtype="<f4").tobytes() + rows.tobytes()
+    _write_atomic(path, header.encode("ascii") + body)
+
+
+def _write_atomic(path: Path, data: bytes) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def exported_integrator(scene: Scene) -> dict:
+    """Stock `path` (max_depth 2) where it computes the model, else `whitted_ref`."""
+    if scene.has_reflection or scene.render.falloff != "inverse-square":
+        return whitted_dict(scene)
+    return STOCK_PATH
+
+
+def export_xml(scene: Scene, path: str | os.PathLike, spp: int | None = None) -> Path:
+    """Write `scene` as Mitsuba XML to `path`, meshes as PLY files beside it.
+
+    Parameters
+    ----------
+    scene
+        The validated scene model.
+    path
+        The XML file to write; PLY files are named `<stem>_<shape id>.ply`.
+    spp
+        Samples per pixel in the sampler; default `scene.render.spp`.
+
+    Returns
+    -------
+    Path
+        The XML file written.
+
+    Examples
+    --------
+    >>> mi.load_file(str(export_xml(scene, "scene.xml")))  # doctest: +SKIP
+    """
+    choose_variant(mi.variant())
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+
+    def ply_shape(data: MeshData, bsdf: dict) -> dict:
+        name = f"{path.stem}_{data.shape_id}.ply"
+        write_ply(path.parent / name, data.vertices, data.faces)
+        return {"type": "ply", "filename": name, "face_normals": True, "bsdf": bsdf}
+
+    spp = int(spp or scene.render.spp)
+    integrator = exported_integrator(scene)
+    spec = scene_to_dict(scene, spp, integrator=integrator, mesh_builder=ply_shape)
+    root = ET.Element("scene", version=XML_VERSION)
+    root.append(ET.Comment(f" {scene.info.title} (exported from {scene.path.name}) "))
+    if integrator is not STOCK_PATH:
+        root.append(
+            ET.Comment(
+                " whitted_ref is the project's Python integrator plugin: call "
+                "reference.integrator.register() before mi.load_file "
+            )
+        )
+    else:
+        root.append(
+            ET.Comment(
+                " stock path at max_depth 2 computes the model here (no reflection); "
+                "the references use the Python Whitted integrator plugin whitted_ref "
+            )
+        )
+    for key, value in spec.items():
+        if key != "type":
+            _property(root, key, value, top=True)
+    ET.indent(root)
+    _write_atomic(path, ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n")
+    return path

@@ -1,0 +1,181 @@
+"""Render a scene with Mitsuba and the Whitted integrator: image plus per-pixel masks.
+
+Samples are rendered in passes of at most `MAX_PASS_SPP` (and at most
+`MAX_PASS_SAMPLES` samples in all), each with its own seed, and averaged: the
+box filter weighs every sample alike, so the mean of equal passes is the
+estimate at the full sample count. Between passes a Ctrl-C stops the render.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import drjit as dr
+import mitsuba as mi
+import numpy as np
+
+from reference.convert import scene_to_dict
+from reference.integrator import mask_channel_names, register
+from reference.variant import choose_variant
+from tracer.scene import KIND_CODE, PRIMITIVE_KINDS, Scene
+
+# Most samples per pixel in one pass: a pass is one JIT kernel launch that
+# cannot be interrupted, and 256 = 16 x 16 strata keeps stratification useful.
+MAX_PASS_SPP = 256
+# Most samples (pixels x spp) in one pass: bounds the wavefront's memory (~2 GB).
+MAX_PASS_SAMPLES = 1 << 24
+# Seeds of passes after the first: a large odd stride (2^32 / golden ratio), so
+# the passes of seed s never reuse the seeds of small neighbouring s.
+SEED_STRIDE = 0x9E3779B9
+# A mask channel is "set" where any sample of the pixel set it: its mean > 0.
+MASK_THRESHOLD = 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class ReferenceRender:
+    """A Mitsuba reference image and the tracer-compatible per-pixel masks.
+
+    Attributes
+    ----------
+    image : float32 (H, W, 3) linear sRGB.
+    kinds : uint8 (H, W), bit `KIND_CODE[k]` where kind k was hit first.
+    shadowed : uint32 (H, W), bit i where light i is occluded at the first hit.
+    reflected : bool (H, W), where a sample followed a reflected ray.
+    variant, mitsuba_version : what rendered it.
+    spp : samples per pixel in all; `passes` of spp / passes each.
+    seconds : wall time of the render passes (not the scene conversion).
+    compile_seconds : JIT code generation and compile time within `seconds`, or
+        None where the variant does not report it.
+    from_cache : True when `reference.cache` read it back from disk.
+    """
+
+    image: np.ndarray
+    kinds: np.ndarray
+    shadowed: np.ndarray
+    reflected: np.ndarray
+    variant: str
+    mitsuba_version: str
+    spp: int
+    passes: int
+    seconds: float
+    compile_seconds: float | None
+    from_cache: bool = False
+
+
+def pass_spp(spp: int, pixels: int, sampler: str = "stratified") -> int:
+    """Samples per pixel of each pass: the largest divisor of `spp` within the limits.
+
+    For `stratified` it is also a perfect square (Mitsuba rounds others up).
+
+    Examples
+    --------
+    >>> pass_spp(1024, 160 * 120)
+    256
+    >>> pass_spp(1024, 320 * 240)  # 256 would pass MAX_PASS_SAMPLES
+    64
+    >>> pass_spp(8, 100)
+    4
+    """
+    limit = max(1, min(spp, MAX_PASS_SPP, MAX_PASS_SAMPLES // max(pixels, 1)))
+    for q in range(limit, 0, -1):
+        square = math.isqrt(q) ** 2 == q
+        if spp % q == 0 and (square or sampler != "stratified"):
+            return q
+    return 1
+
+
+def pass_seed(seed: int, index: int) -> int:
+    """Seed of pass `index`; pass 0 uses `seed` itself."""
+    return (seed + index * SEED_STRIDE) % (1 << 32)
+
+
+def _compile_seconds(history: list[dict]) -> float | None:
+    times = [h.get("codegen_time", 0.0) + h.get("backend_time", 0.0) for h in history]
+    return sum(times) / 1000.0 if history else None
+
+
+def _passes(mi_scene, seed: int, count: int, per_pass: int) -> np.ndarray:
+    total = None
+    for index in range(count):
+        image = mi.render(mi_scene, spp=per_pass, seed=pass_seed(seed, index))
+        array = np.array(image, dtype=np.float64)
+        total = array if total is None else total + array
+    return total / count
+
+
+def _masks(channels: np.ndarray, light_count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    kinds = np.zeros(channels.shape[:2], dtype=np.uint8)
+    for name in PRIMITIVE_KINDS:
+        hit = channels[..., KIND_CODE[name]] > MASK_THRESHOLD
+        kinds |= hit.astype(np.uint8) << KIND_CODE[name]
+    shadowed = np.zeros(channels.shape[:2], dtype=np.uint32)
+    for i in range(light_count):
+        hit = channels[..., len(PRIMITIVE_KINDS) + i] > MASK_THRESHOLD
+        shadowed |= hit.astype(np.uint32) << np.uint32(i)
+    return kinds, shadowed, channels[..., -1] > MASK_THRESHOLD
+
+
+def render_reference(
+    scene: Scene,
+    spp: int | None = None,
+    seed: int = 0,
+    sampler: str = "stratified",
+    variant: str | None = None,
+) -> ReferenceRender:
+    """Render `scene` with Mitsuba's Whitted integrator; image and masks.
+
+    Parameters
+    ----------
+    scene
+        The validated scene model.
+    spp
+        Samples per pixel; default `scene.render.spp`.
+    seed
+        Sampler seed; the image is a pure function of it.
+    sampler
+        `stratified`, `independent` or `multijitter`.
+    variant
+        A Mitsuba variant; default `choose_variant()`'s choice.
+
+    Examples
+    --------
+    >>> ref = render_reference(scene, spp=16)  # doctest: +SKIP
+    >>> ref.image.shape == (scene.camera.height, scene.camera.width, 3)  # doctest: +SKIP
+    True
+    """
+    variant = choose_variant(variant)
+    register()
+    spp = int(spp or scene.render.spp)
+    cam = scene.camera
+    per_pass = pass_spp(spp, cam.width * cam.height, sampler)
+    mi_scene = mi.load_dict(scene_to_dict(scene, per_pass, seed, sampler))
+    jit = dr.is_jit_v(mi.Float)
+    if jit:
+        dr.kernel_history()  # reading the history empties it
+        dr.set_flag(dr.JitFlag.KernelHistory, True)
+    start = time.perf_counter()
+    try:
+        mean = _passes(mi_scene, seed, spp // per_pass, per_pass)
+    finally:
+        seconds = time.perf_counter() - start
+        history = dr.kernel_history() if jit else []
+        if jit:
+            dr.set_flag(dr.JitFlag.KernelHistory, False)
+    channels = mean[..., 3:]
+    if channels.shape[-1] != len(mask_channel_names(len(scene.lights))):
+        raise RuntimeError(f"expected mask channels, got {mean.shape[-1]} channels in all")
+    kinds, shadowed, reflected = _masks(channels, len(scene.lights))
+    return ReferenceRender(
+        image=mean[..., :3].astype(np.float32),
+        kinds=kinds,
+        shadowed=shadowed,
+        reflected=reflected,
+        variant=variant,
+        mitsuba_version=mi.__version__,
+        spp=spp,
+        passes=spp // per_pass,
+        seconds=seconds,
+        compile_seconds=_compile_seconds(history) if jit else None,
+    )
