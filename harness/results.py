@@ -15,13 +15,13 @@ import math
 import os
 import platform
 import subprocess
-import tempfile
 from dataclasses import asdict
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
 import tracer
+from tracer.atomic import write_bytes_atomic
 
 from .conform import SceneResult, SuiteResult
 
@@ -137,17 +137,7 @@ def conform_record(suite: SuiteResult) -> dict[str, Any]:
 
 def write_json(record: dict[str, Any], path: str | Path) -> Path:
     """Write `record` atomically (temporary name, then rename)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(record, f, indent=1, allow_nan=False)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return write_bytes_atomic(path, json.dumps(record, indent=1, allow_nan=False).encode())
 
 
 def read_json(path: str | Path) -> dict[str, Any]:

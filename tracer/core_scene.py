@@ -91,7 +91,9 @@ def build_core_scene(
         _rows(prims[FiniteCylinder], 8),
         _info(info[FiniteCylinder], 2),
         np.ascontiguousarray(np.concatenate(vertices) if vertices else np.zeros((0, 3))),
-        np.ascontiguousarray(np.concatenate(triangles) if triangles else np.zeros((0, 4), np.int32)),
+        np.ascontiguousarray(
+            np.concatenate(triangles) if triangles else np.zeros((0, 4), np.int32)
+        ),
         _info(groups, 3),
         tutorial_triangles,
         _rows(materials, 8),

@@ -1,17 +1,16 @@
 """Writing images: .exr (linear float), .png (sRGB-encoded, clipped), .npy (raw).
 
-Every write goes to a temporary name beside the target and is renamed into
-place, so a crash or Ctrl-C never leaves a half-written file and an existing
-file is replaced whole or not at all.
+Every write is atomic (`tracer.atomic`): a crash or Ctrl-C never leaves a
+half-written file, and an existing file is replaced whole or not at all.
 """
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from .atomic import atomic_path
 
 IMAGE_SUFFIXES = (".png", ".exr", ".npy")
 
@@ -63,15 +62,8 @@ def check_image_path(path: str | Path) -> Path:
 def write_image(image: np.ndarray, path: str | Path) -> None:
     """Write a linear float (H, W, 3) image atomically, by the path's suffix."""
     path = check_image_path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        _WRITERS[path.suffix.lower()](np.asarray(image, dtype=np.float32), Path(tmp))
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_path(path) as tmp:
+        _WRITERS[path.suffix.lower()](np.asarray(image, dtype=np.float32), tmp)
 
 
 def read_image(path: str | Path) -> np.ndarray:

@@ -36,11 +36,13 @@ from __future__ import annotations
 import difflib
 import math
 import tomllib
+import warnings
 from pathlib import Path
 from typing import Any
 
 from . import limits
 from .errors import SceneError
+from .mesh_io import MESH_SUFFIXES, MeshError, read_mesh
 from .scene import (
     FALLOFFS,
     Camera,
@@ -48,6 +50,7 @@ from .scene import (
     Gate,
     InfiniteCylinder,
     Material,
+    Mesh,
     Plane,
     PointLight,
     RenderSettings,
@@ -98,16 +101,20 @@ _DEGENERATE_TRIANGLE_RATIO = 1e-12
 
 
 class _Ctx:
-    """Where in which file a value sits, to name it in an error."""
+    """Where in which file a value sits, to name it in an error; and the load's options."""
 
-    def __init__(self, file: Path, key: str = "") -> None:
+    def __init__(self, file: Path, key: str = "", allow_outside: bool = False) -> None:
         self.file = file
         self.key = key
+        self.allow_outside = allow_outside
 
     def sub(self, name: str | int) -> _Ctx:
-        if isinstance(name, int):
-            return _Ctx(self.file, f"{self.key}[{name}]")
-        return _Ctx(self.file, f"{self.key}.{name}" if self.key else name)
+        key = (
+            f"{self.key}[{name}]"
+            if isinstance(name, int)
+            else (f"{self.key}.{name}" if self.key else name)
+        )
+        return _Ctx(self.file, key, self.allow_outside)
 
     def fail(self, message: str) -> SceneError:
         return SceneError(self.file, self.key, message)
@@ -369,8 +376,27 @@ def _is_degenerate(a, b, c) -> bool:
     return math.hypot(*n) <= _DEGENERATE_TRIANGLE_RATIO * longest
 
 
-def _mesh(ctx: _Ctx, body: dict[str, Any], material: str) -> SceneObject:
-    raise ctx.sub("type").fail("mesh objects are not supported yet (see the mesh issue)")
+def _mesh(ctx: _Ctx, body: dict[str, Any], material: str) -> Mesh:
+    fctx = ctx.sub("file")
+    name = _string(fctx, _required(ctx, body, "file"))
+    folder = ctx.file.parent.resolve()
+    path = (folder / name).resolve()
+    if not ctx.allow_outside and not path.is_relative_to(folder):
+        raise fctx.fail(f"'{name}' leaves the scene's folder (pass --allow-outside to permit it)")
+    if path.suffix.lower() not in MESH_SUFFIXES:
+        raise fctx.fail(f"expected a .obj or .ply mesh file, got '{name}'")
+    try:
+        data = read_mesh(path)
+    except MeshError as err:
+        raise fctx.fail(f"{name}: {err}") from None
+    except OSError as err:
+        raise fctx.fail(f"cannot read '{name}': {err.strerror}") from None
+    if data.dropped:
+        warnings.warn(
+            f"{ctx.file}: {fctx.key}: dropped {data.dropped} degenerate triangles of {name}",
+            stacklevel=2,
+        )
+    return Mesh(path, data.vertices, data.faces, material, data.dropped)
 
 
 _OBJECT_READERS = {
@@ -402,9 +428,13 @@ def _gate(ctx: _Ctx, table: dict[str, Any]) -> Gate:
 # ---- the whole file ------------------------------------------------------------
 
 
-def parse_scene(path: Path, source: bytes) -> Scene:
-    """Validate TOML bytes read from `path` into a `Scene`; raises `SceneError`."""
-    ctx = _Ctx(path)
+def parse_scene(path: Path, source: bytes, allow_outside: bool = False) -> Scene:
+    """Validate TOML bytes read from `path` into a `Scene`; raises `SceneError`.
+
+    Mesh files are read relative to `path`'s folder and must stay inside it
+    unless `allow_outside`.
+    """
+    ctx = _Ctx(path, allow_outside=allow_outside)
     try:
         doc = tomllib.loads(source.decode("utf-8"))
     except UnicodeDecodeError as err:
@@ -427,12 +457,15 @@ def parse_scene(path: Path, source: bytes) -> Scene:
     if len(items) > limits.MAX_OBJECTS:
         raise octx.fail(f"{len(items)} objects exceed the limit {limits.MAX_OBJECTS}")
     objects = tuple(_object(octx.sub(i), body, materials) for i, body in enumerate(items))
+    triangles = sum(len(o.faces) for o in objects if isinstance(o, Mesh))
+    if triangles > limits.MAX_TRIANGLES:
+        raise octx.fail(f"{triangles} mesh triangles exceed the limit {limits.MAX_TRIANGLES}")
     gate = _gate(ctx.sub("gate"), doc["gate"]) if "gate" in doc else Gate()
     return Scene(path, source, info, camera, render, materials, lights, objects, gate)
 
 
-def load_scene(path: str | Path) -> Scene:
-    """Read and validate a scene file.
+def load_scene(path: str | Path, allow_outside: bool = False) -> Scene:
+    """Read and validate a scene file (see `parse_scene` for `allow_outside`).
 
     Examples
     --------
@@ -450,4 +483,4 @@ def load_scene(path: str | Path) -> Scene:
         raise SceneError(path, "", "is a directory, expected a .toml scene file") from None
     except OSError as err:
         raise SceneError(path, "", f"cannot read: {err.strerror}") from None
-    return parse_scene(path, source)
+    return parse_scene(path, source, allow_outside)

@@ -29,7 +29,7 @@ background = {background}
 """
 
 
-def scene_from(
+def scene_text(
     body: str,
     width: int = 33,
     height: int = 25,
@@ -39,7 +39,7 @@ def scene_from(
     falloff: str = "inverse-square",
     background: str = "[0, 0, 0]",
 ) -> tracer.Scene:
-    """A scene whose header is BASE and whose materials, lights and objects are `body`."""
+    """Scene TOML whose header is BASE and whose materials, lights and objects are `body`."""
     text = BASE.format(
         width=width,
         height=height,
@@ -49,8 +49,12 @@ def scene_from(
         falloff=falloff,
         background=background,
     )
-    text += textwrap.dedent(body)
-    return tracer.parse_scene(Path("test.toml"), text.encode())
+    return text + textwrap.dedent(body)
+
+
+def scene_from(body: str, **header) -> tracer.Scene:
+    """The parsed `scene_text(body, **header)`."""
+    return tracer.parse_scene(Path("test.toml"), scene_text(body, **header).encode())
 
 
 @pytest.fixture

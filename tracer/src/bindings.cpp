@@ -4,6 +4,7 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/tuple.h>
+#include <nanobind/stl/string.h>
 
 #include <stdexcept>
 
@@ -163,6 +164,21 @@ NB_MODULE(_core, m) {
     nb::class_<Scene>(m, "Scene");
     m.def("make_scene", &make_scene);
     m.def("intersect", &intersect_batch);
+    m.def("stats", [](const Scene &s) {
+        nb::dict d;
+        d["spheres"] = s.spheres.size();
+        d["planes"] = s.planes.size();
+        d["infinite_cylinders"] = s.infinite_cylinders.size();
+        d["finite_cylinders"] = s.finite_cylinders.size();
+        d["triangles"] = s.triangles.size();
+        d["vertices"] = s.triangles.vertices.size();
+        d["bvh_nodes"] = s.bvh.node_count();
+        d["bvh_bytes"] = s.bvh.bytes();
+        d["triangle_bytes"] = s.triangles.vertices.size() * sizeof(Vec3) +
+                              (s.triangles.indices.size() + s.triangles.group.size()) * 4;
+        d["lights"] = s.lights.size();
+        return d;
+    });
 
     nb::class_<RenderJob>(m, "RenderJob")
         .def(nb::init<Scene, int>())

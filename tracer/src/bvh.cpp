@@ -17,9 +17,9 @@ struct Box {
         lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
         hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
     }
-    void add(const Box &b) {
-        add(b.lo);
-        add(b.hi);
+    void add(const Box &b) {  // union; an empty box (lo > hi) adds nothing
+        lo = {std::min(lo.x, b.lo.x), std::min(lo.y, b.lo.y), std::min(lo.z, b.lo.z)};
+        hi = {std::max(hi.x, b.hi.x), std::max(hi.y, b.hi.y), std::max(hi.z, b.hi.z)};
     }
     double area() const {
         Vec3 e = hi - lo;
@@ -100,9 +100,11 @@ struct Builder {
             double cost = acc.area() * count + right_cost[b + 1];
             if (count > 0 && count < end - begin && cost < best) best = cost, best_bin = b;
         }
-        // Step 3: split only if cheaper than intersecting every triangle (unit costs).
+        // Step 3: split only if a box test plus the children beat testing every triangle.
         double leaf_cost = bounds.area() * (end - begin);
-        if (best_bin < 0 || (best >= leaf_cost && end - begin <= Bvh::kMaxLeafSize)) return false;
+        double split_cost = bounds.area() * Bvh::kTraversalCost + best;
+        if (best_bin < 0 || (split_cost >= leaf_cost && end - begin <= Bvh::kMaxLeafSize))
+            return false;
         plane = lo + width * (best_bin + 1) / Bvh::kBins;
         return true;
     }
@@ -164,15 +166,18 @@ void Bvh::build(TriangleSet &tris) {
 
 namespace {
 
-// Slab test against float bounds in double precision. fmin/fmax drop the NaN of
-// 0 * inf (an origin on a slab of a box the ray runs parallel to) as inside.
+// Slab test against float bounds in double precision. An origin exactly on a
+// slab of a box the ray runs parallel to gives 0 * inf = NaN; the comparisons
+// below then reject the box, which only loses triangles lying in the ray's own
+// plane, which the triangle test would miss anyway.
 inline bool hit_box(const BvhNode &n, Vec3 o, Vec3 inv, Interval range) {
     double t0 = range.lo, t1 = range.hi;
     for (int a = 0; a < 3; ++a) {
         double near = (double(n.lo[a]) - o[a]) * inv[a];
         double far = (double(n.hi[a]) - o[a]) * inv[a];
-        t0 = std::fmax(t0, std::fmin(near, far));
-        t1 = std::fmin(t1, std::fmax(near, far));
+        if (near > far) std::swap(near, far);
+        t0 = near > t0 ? near : t0;
+        t1 = far < t1 ? far : t1;
     }
     // Widened by a few ulps so the rounding of the two products never drops a box
     // the ray grazes (pbrt-v4's 1 + 2 gamma(3) argument, in double).

@@ -26,6 +26,8 @@ class Bvh {
     static constexpr int kMaxLeafSize = 4;  // triangles; beyond this SAH always splits
     static constexpr int kBins = 16;        // SAH candidate planes per axis
     static constexpr int kMaxDepth = 60;    // bounded by the traversal stack below
+    // Cost of one box test against one triangle test, in the SAH (Wald 2007 uses ~1).
+    static constexpr double kTraversalCost = 1.0;
 
     // Reorders `tris` into leaf order and builds the tree over them.
     void build(TriangleSet &tris);
