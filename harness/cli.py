@@ -59,6 +59,9 @@ def _add_conform(sub) -> None:
     p.add_argument("--refresh", action="store_true", help="re-render cached references")
     p.add_argument("--variant", help="Mitsuba variant (default llvm_ad_rgb)")
     p.add_argument(
+        "--allow-outside", action="store_true", help="let mesh paths leave scene folders"
+    )
+    p.add_argument(
         "--plant-fault",
         action="append",
         default=[],
@@ -91,7 +94,14 @@ def _dispatch(args: argparse.Namespace) -> int:
         from .commands.render import render_scene
 
         render_scene(
-            args.scene, args.output, args.renderer, args.spp, args.seed, args.threads, args.variant
+            args.scene,
+            args.output,
+            args.renderer,
+            args.spp,
+            args.seed,
+            args.threads,
+            args.variant,
+            args.allow_outside,
         )
         return EXIT_OK
     if args.command == "validate":
@@ -119,6 +129,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             faults=args.plant_fault,
             variant=args.variant,
             json_path=args.json,
+            allow_outside=args.allow_outside,
         )
         return EXIT_OK if suite.passed else EXIT_GATE_FAILED
     if args.command == "export":

@@ -177,12 +177,14 @@ class SuiteResult:
         return dict(sorted(out.items()))
 
 
-def select_scenes(paths: Sequence[str | Path], feature: str | None = None) -> list[tracer.Scene]:
+def select_scenes(
+    paths: Sequence[str | Path], feature: str | None = None, allow_outside: bool = False
+) -> list[tracer.Scene]:
     """Load the scenes (a folder stands for its *.toml) and keep those declaring `feature`."""
     files: list[Path] = []
     for p in map(Path, paths):
         files += sorted(p.glob("*.toml")) if p.is_dir() else [p]
-    scenes = [tracer.load_scene(f) for f in files]
+    scenes = [tracer.load_scene(f, allow_outside=allow_outside) for f in files]
     if feature is not None:
         if feature not in tracer.FEATURES:
             raise ValueError(f"--feature: unknown feature '{feature}'")

@@ -42,10 +42,9 @@ def _print_summary(suite: SuiteResult) -> None:
 
 
 def _run_one(args: tuple) -> SceneResult:
-    path, faults, refresh, variant, keep = args
-    return conform_scene(
-        tracer.load_scene(path), faults=faults, refresh=refresh, variant=variant, keep_images=keep
-    )
+    path, faults, refresh, variant, keep, allow_outside = args
+    scene = tracer.load_scene(path, allow_outside=allow_outside)
+    return conform_scene(scene, faults=faults, refresh=refresh, variant=variant, keep_images=keep)
 
 
 def run_conform(
@@ -58,12 +57,13 @@ def run_conform(
     faults: Sequence[str] = (),
     variant: str | None = None,
     json_path: str | Path | None = None,
+    allow_outside: bool = False,
 ) -> SuiteResult:
     """Run the suite over `scenes` (default: scenes/), print the table, write results."""
     import time
 
     try:
-        selected = select_scenes(scenes or [DEFAULT_SCENES], feature)
+        selected = select_scenes(scenes or [DEFAULT_SCENES], feature, allow_outside)
     except ValueError as err:
         raise UsageError(str(err)) from None
     if not selected:
@@ -71,7 +71,7 @@ def run_conform(
     if jobs < 1:
         raise UsageError(f"-j: expected at least 1, got {jobs}")
     keep = report is not None
-    tasks = [(s.path, tuple(faults), refresh, variant, keep) for s in selected]
+    tasks = [(s.path, tuple(faults), refresh, variant, keep, allow_outside) for s in selected]
     start = time.perf_counter()
     results: list[SceneResult] = []
     if jobs == 1:

@@ -21,6 +21,7 @@ def render_scene(
     seed: int = 0,
     threads: int | None = None,
     variant: str | None = None,
+    allow_outside: bool = False,
 ) -> Path:
     """Render `scene_path` into `output` (.png, .exr or .npy); returns the output path.
 
@@ -32,7 +33,7 @@ def render_scene(
         raise UsageError(str(err)) from None
     if renderer not in RENDERERS:
         raise UsageError(f"--renderer: expected one of {', '.join(RENDERERS)}, got '{renderer}'")
-    scene = tracer.load_scene(scene_path)
+    scene = tracer.load_scene(scene_path, allow_outside=allow_outside)
     if renderer == "tracer":
         try:
             result = tracer.render(

@@ -12,6 +12,6 @@ def validate(paths: Sequence[str | Path], allow_outside: bool = False) -> list[t
     """Load every scene; raises the first SceneError. Returns the scenes."""
     scenes = []
     for path in paths:
-        scenes.append(tracer.load_scene(path))
+        scenes.append(tracer.load_scene(path, allow_outside=allow_outside))
         print(f"ok {path}")
     return scenes
