@@ -34,6 +34,8 @@ def render_scene(
     if renderer not in RENDERERS:
         raise UsageError(f"--renderer: expected one of {', '.join(RENDERERS)}, got '{renderer}'")
     scene = tracer.load_scene(scene_path, allow_outside=allow_outside)
+    cam = scene.camera
+    print(f"rendering {scene_path} ({cam.width}x{cam.height}, {renderer})", flush=True)
     if renderer == "tracer":
         try:
             result = tracer.render(

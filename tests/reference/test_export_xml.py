@@ -52,7 +52,7 @@ def _objects(material="m"):
 
 
 def _load_and_render(path: Path) -> np.ndarray:
-    return np.array(mi.render(mi.load_file(str(path))))[..., :3]
+    return np.array(mi.render(mi.load_file(str(path), optimize=False)))[..., :3]
 
 
 def test_round_trip_without_reflection_uses_stock_path(tmp_path, variant):
@@ -62,6 +62,7 @@ def test_round_trip_without_reflection_uses_stock_path(tmp_path, variant):
     assert root.get("version").startswith("3.")
     assert root.find("integrator").get("type") == "path"
     assert sorted(p.name for p in tmp_path.glob("*.ply")) == [
+        "scene_obj001_plane.ply",
         "scene_obj005_mesh.ply",
         "scene_triangles000.ply",
     ]

@@ -11,7 +11,7 @@ import pytest
 from conftest import centre, make_scene, project
 from scipy.ndimage import binary_erosion
 
-from reference.convert import scene_to_dict
+from reference.convert import load_scene_dict, scene_to_dict
 from reference.render import render_reference
 from tracer.scene import (
     KIND_CODE,
@@ -90,7 +90,7 @@ def _no_reflection_scene(lights):
 
 def _stock_path(scene) -> np.ndarray:
     spec = scene_to_dict(scene, scene.render.spp, integrator={"type": "path", "max_depth": 2})
-    return np.array(mi.render(mi.load_dict(spec)))[..., :3]
+    return np.array(mi.render(load_scene_dict(spec)))[..., :3]
 
 
 def test_agrees_with_stock_path_without_reflection(variant):
@@ -243,3 +243,86 @@ def test_black_tinted_mirror_still_counts_as_reflected(variant):
     scene = make_scene([Triangle(FACING, "m")], materials=mats, background=BACKGROUND)
     ref = render_reference(scene)
     assert centre(ref.reflected) and np.all(centre(ref.image) == 0.0)
+
+
+def _ball_scene(light_x: float) -> dict:
+    """A Mitsuba scene dict: unit sphere `ball`, one light at (light_x, 0, -3)."""
+    to_world = mi.ScalarTransform4f().look_at([0, 0, -5], [0, 0, 0], [0, 1, 0])
+    film = {"type": "hdrfilm", "width": 9, "height": 9, "rfilter": {"type": "box"},
+            "pixel_format": "rgb"}  # fmt: skip
+    return {
+        "type": "scene",
+        "sensor": {
+            "type": "perspective",
+            "fov": 40.0,
+            "to_world": to_world,
+            "film": film,
+            "sampler": {"type": "independent", "sample_count": 1},
+        },  # fmt: skip
+        "ball": {"type": "sphere", "radius": 1.0},
+        "light000": {
+            "type": "point",
+            "position": [light_x, 0.0, -3.0],
+            "intensity": {"type": "rgb", "value": [10.0, 10.0, 10.0]},
+        },  # fmt: skip
+    }
+
+
+class _SameIdentity:
+    """One Python object standing for whichever scene it holds: a reused `id(scene)`."""
+
+    def __init__(self, scene):
+        self.scene = scene
+
+    def shapes(self):
+        return self.scene.shapes()
+
+    def emitters(self):
+        return self.scene.emitters()
+
+
+def test_one_integrator_over_two_scenes_uses_each_scenes_own_tables(variant):
+    """The per-scene tables are not keyed by id(scene), which Python reuses once freed."""
+    from reference.integrator import register
+
+    register()
+    spec = {"type": "whitted_ref", "shape_kinds": "ball=0", "light_count": 1}
+    shared = load_scene_dict(spec)
+    left, right = load_scene_dict(_ball_scene(-3.0)), load_scene_dict(_ball_scene(3.0))
+
+    # Same identity, new content (what a freed and reallocated scene looks like).
+    handle = _SameIdentity(left)
+    (emitter,), _, _ = shared._prepare(handle)
+    assert emitter.get_position()[0] == -3.0  # noqa: PLR2004
+    handle.scene = right
+    (emitter,), _, _ = shared._prepare(handle)
+    assert emitter.get_position()[0] == 3.0  # noqa: PLR2004
+
+    # And in sequence through mi.render: each image is its own scene's.
+    images = [np.array(mi.render(s, integrator=shared))[..., :3] for s in (left, right)]
+    fresh = [np.array(mi.render(s, integrator=load_scene_dict(spec)))[..., :3]
+             for s in (left, right)]  # fmt: skip
+    np.testing.assert_array_equal(images[0], fresh[0])
+    np.testing.assert_array_equal(images[1], fresh[1])
+    assert np.abs(images[0] - images[1]).max() > 0.05  # the lights really differ
+
+
+def test_meshes_sharing_a_material_keep_their_kinds(variant):
+    """Two planes and a triangle of one material: Mitsuba's default load merges them
+    into one shape with an empty id; render_reference loads without merging."""
+    floor = {"floor": Material("floor", (0.6, 0.6, 0.6))}
+    objects = [
+        Plane((0.0, 1.0, 0.0), 1.0, "floor"),  # y = -1
+        Plane((0.0, 0.0, -1.0), 6.0, "floor"),  # wall z = 6
+        Triangle(((-1.0, -1.0, 0.0), (0.0, 1.0, 0.0), (1.0, -1.0, 0.0)), "floor"),
+    ]
+    light = PointLight((0.0, 3.0, -4.0), (1.0, 1.0, 1.0), 30.0)
+    scene = make_scene(objects, (light,), floor, fov=60.0)
+    ref = render_reference(scene)
+    for kind, point in {"plane": (2.5, -2.5, 6.0), "triangle": (0.0, 0.0, 0.0)}.items():
+        row, col = project(scene, point)
+        assert ref.kinds[row, col] == 1 << KIND_CODE[kind], kind
+    assert ref.image.max() > 0.0
+    merged = mi.load_dict(scene_to_dict(scene, 1))
+    with pytest.raises(ValueError, match="optimize=False"):
+        mi.render(merged)

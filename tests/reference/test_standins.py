@@ -33,12 +33,15 @@ def horizon_scene(**kw):
 def test_plane_stand_in_is_sized_by_the_pixel_angle():
     scene = horizon_scene()
     (stand,) = standins.stand_ins(scene)
-    assert stand.shape == "rectangle" and not stand.capped
+    assert stand.shape == "mesh" and not stand.capped
     assert stand.gap_pixels <= standins.GAP_PIXELS_MAX + 1e-9
     # The camera is 1 above the plane: its edge must be beyond 1 / tan(pixel / 4).
     pixel = math.radians(scene.camera.fov) / scene.camera.width
     assert stand.half_size >= 1.0 / math.tan(pixel / 4)
-    assert stand.centre == pytest.approx((0.0, -1.0, -5.0))
+    # Tiled about the plane's point nearest the origin, where Mitsuba's ray offset is least.
+    assert stand.centre == pytest.approx((0.0, -1.0, 0.0))
+    assert stand.tile_size == 1.0 and stand.tiles == 4 + 12 * stand.rings
+    assert stand.tile_size * 2**stand.rings == stand.half_size
 
 
 def test_cylinder_stand_in_is_level_with_the_camera():

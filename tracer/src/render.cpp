@@ -58,8 +58,12 @@ void RenderJob::render_tile(int tile) {
     int x0 = (tile % tiles_x_) * kTileSize, y0 = (tile / tiles_x_) * kTileSize;
     int x1 = std::min(x0 + kTileSize, scene_.camera.width);
     int y1 = std::min(y0 + kTileSize, scene_.camera.height);
+    // Cancellation is polled per pixel: at the highest spp a tile takes seconds.
     for (int y = y0; y < y1; ++y)
-        for (int x = x0; x < x1; ++x) render_pixel(x, y);
+        for (int x = x0; x < x1; ++x) {
+            if (cancelled_.load(std::memory_order_relaxed)) return;
+            render_pixel(x, y);
+        }
 }
 
 void RenderJob::render_pixel(int x, int y) {

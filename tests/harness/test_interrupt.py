@@ -1,0 +1,44 @@
+"""Ctrl-C: a render stops within 2 s with exit status 130 and writes nothing."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+SCENE = Path(__file__).parents[2] / "scenes" / "tutorial-showcase.toml"
+# DESIGN.md's bound on how long a stop may take.
+STOP_SECONDS = 2.0
+
+
+def test_ctrl_c_stops_a_render_with_130_and_no_output(tmp_path):
+    out = tmp_path / "out.exr"
+    # 16384 spp of a 320x240 scene takes minutes: it is surely still running.
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "harness.cli",
+            "render",
+            str(SCENE),
+            "-o",
+            str(out),
+            "--spp",
+            "16384",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert proc.stdout.readline().startswith("rendering")
+    time.sleep(0.3)  # into the C++ loop
+    assert proc.poll() is None
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    stopped = time.monotonic() - sent
+    assert proc.returncode == 130, err
+    assert stopped < STOP_SECONDS, f"took {stopped:.2f} s to stop"
+    assert "Traceback" not in err
+    assert os.listdir(tmp_path) == []
