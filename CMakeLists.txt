@@ -16,6 +16,7 @@ add_library(tracer_core STATIC
   tracer/src/bvh.cpp
   tracer/src/scene.cpp
   tracer/src/integrator.cpp
+  tracer/src/queries.cpp
   tracer/src/render.cpp)
 set_target_properties(tracer_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(Threads REQUIRED)

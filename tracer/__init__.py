@@ -11,8 +11,9 @@ Load a scene, render it, query rays:
 from .errors import SceneError
 from .faults import FAULTS
 from .image_io import read_image, write_image
-from .intersect import Hits, intersect
+from .intersect import Hits, bounce_query, intersect, shadow_query
 from .loader import FEATURES, load_scene, parse_scene
+from .numerics import NUMERICS
 from .render import RenderResult, render
 from .scene import KIND_CODE, PRIMITIVE_KINDS, Scene
 
@@ -22,16 +23,19 @@ __all__ = [
     "FAULTS",
     "FEATURES",
     "KIND_CODE",
+    "NUMERICS",
     "PRIMITIVE_KINDS",
     "Hits",
     "RenderResult",
     "Scene",
     "SceneError",
+    "bounce_query",
     "intersect",
     "load_scene",
     "parse_scene",
     "read_image",
     "render",
+    "shadow_query",
     "write_image",
     "__version__",
 ]

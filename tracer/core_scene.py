@@ -8,6 +8,7 @@ import numpy as np
 
 from . import _core
 from .faults import core_faults
+from .numerics import numerics_flags
 from .scene import (
     KIND_CODE,
     FiniteCylinder,
@@ -35,13 +36,14 @@ def build_core_scene(
     spp: int | None = None,
     seed: int = 0,
     faults: Iterable[str] = (),
-    tutorial_triangles: bool = False,
+    numerics: str = "robust",
 ) -> _core.Scene:
     """The core's copy of `scene`, rendered at `spp` (default: the scene's) with `seed`.
 
-    `tutorial_triangles` selects Moller-Trumbore (the tutorial's test) instead of
-    the watertight one, for the hard-case suite.
+    `numerics` (see `tracer.numerics.NUMERICS`) picks the robust algorithms or one
+    of the textbook ones the hard-case suite compares them with.
     """
+    tutorial, offset = numerics_flags(numerics)
     mat_index = {name: i for i, name in enumerate(scene.materials)}
     prims: dict[type, list] = {k: [] for k in (Sphere, Plane, InfiniteCylinder, FiniteCylinder)}
     info: dict[type, list] = {k: [] for k in (Sphere, Plane, InfiniteCylinder, FiniteCylinder)}
@@ -95,7 +97,8 @@ def build_core_scene(
             np.concatenate(triangles) if triangles else np.zeros((0, 4), np.int32)
         ),
         _info(groups, 3),
-        tutorial_triangles,
+        tutorial,
+        offset,
         _rows(materials, 8),
         _rows(lights, 6),
         _rows([[*cam.position, *cam.look_at, *cam.up, cam.fov, cam.width, cam.height]], 12),

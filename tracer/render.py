@@ -62,6 +62,7 @@ def render(
     seed: int = 0,
     faults: Iterable[str] = (),
     progress: Callable[[float], None] | None = None,
+    numerics: str = "robust",
 ) -> RenderResult:
     """Render `scene` with the tracer.
 
@@ -72,6 +73,7 @@ def render(
     seed : changes the jitter; the same seed gives the same bytes.
     faults : planted faults (`tracer.faults.FAULTS`), a testing aid only.
     progress : called with the finished fraction while the render runs.
+    numerics : "robust" (default) or a textbook mode of `tracer.numerics`, for comparisons.
 
     A KeyboardInterrupt stops the workers within one tile and is re-raised.
 
@@ -83,7 +85,7 @@ def render(
     """
     spp = _check_arguments(scene, spp, seed, threads)
     faults = tuple(faults)
-    core = build_core_scene(scene, spp=spp, seed=seed, faults=faults)
+    core = build_core_scene(scene, spp=spp, seed=seed, faults=faults, numerics=numerics)
     job = _core.RenderJob(core, threads or 0)
     start = time.perf_counter()
     job.start()

@@ -8,6 +8,7 @@
 
 #include <stdexcept>
 
+#include "queries.h"
 #include "render.h"
 
 namespace nb = nanobind;
@@ -33,7 +34,7 @@ void add_info(std::vector<PrimInfo> &dst, const IntRows &info, size_t rows) {
 
 Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_info, Rows icyl,
                  IntRows icyl_info, Rows fcyl, IntRows fcyl_info, Rows vertices,
-                 IntRows tri_indices, IntRows groups, bool tutorial_triangles, Rows materials,
+                 IntRows tri_indices, IntRows groups, bool tutorial, int offset, Rows materials,
                  Rows lights, Rows camera, Rows settings, const Faults &faults) {
     Scene s;
     require_columns(spheres, 4, "spheres");
@@ -89,8 +90,9 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
     if (groups.shape(1) != 3) throw std::invalid_argument("groups: wrong column count");
     for (size_t i = 0; i < groups.shape(0); ++i)
         s.triangles.groups.push_back(TriangleGroup{groups(i, 0), groups(i, 1), groups(i, 2)});
-    s.triangle_test =
-        tutorial_triangles ? TriangleTest::kMollerTrumbore : TriangleTest::kWatertight;
+    if (offset < 0 || offset > int(Offset::kSkipSelf)) throw std::invalid_argument("bad offset");
+    s.numerics = {tutorial, Offset(offset)};
+    s.triangle_test = tutorial ? TriangleTest::kTutorial : TriangleTest::kWatertight;
     s.bvh.build(s.triangles);
     require_columns(materials, 8, "materials");
     for (size_t i = 0; i < materials.shape(0); ++i)
@@ -148,6 +150,21 @@ nb::tuple intersect_batch(const Scene &scene, Rows origins, Rows directions) {
                           to_numpy(normal, {n, 3}));
 }
 
+// Runs `query(ray, row)` over N rays without the GIL; returns an int32 (N,) array.
+template <typename Query>
+nb::ndarray<nb::numpy, int32_t> batch(Rows origins, Rows directions, Query query) {
+    size_t n = origins.shape(0);
+    if (origins.shape(1) != 3 || directions.shape(1) != 3 || directions.shape(0) != n)
+        throw std::invalid_argument("origins and directions must both be (N, 3)");
+    std::vector<int32_t> out(n);
+    {
+        nb::gil_scoped_release release;
+        for (size_t i = 0; i < n; ++i)
+            out[i] = query(Ray{vec_at(origins, i, 0), vec_at(directions, i, 0)}, i);
+    }
+    return to_numpy(out, {n});
+}
+
 }  // namespace
 
 NB_MODULE(_core, m) {
@@ -164,6 +181,17 @@ NB_MODULE(_core, m) {
     nb::class_<Scene>(m, "Scene");
     m.def("make_scene", &make_scene);
     m.def("intersect", &intersect_batch);
+    m.def("shadow_query", [](const Scene &scene, Rows origins, Rows directions, Rows lights) {
+        if (lights.shape(0) != origins.shape(0) || lights.shape(1) != 3)
+            throw std::invalid_argument("lights must be (N, 3) like the rays");
+        return batch(origins, directions, [&](const Ray &ray, size_t i) {
+            return shadow_query(scene, ray, vec_at(lights, i, 0));
+        });
+    });
+    m.def("bounce_query", [](const Scene &scene, Rows origins, Rows directions, int max_bounces) {
+        return batch(origins, directions,
+                     [&](const Ray &ray, size_t) { return bounce_query(scene, ray, max_bounces); });
+    });
     m.def("stats", [](const Scene &s) {
         nb::dict d;
         d["spheres"] = s.spheres.size();

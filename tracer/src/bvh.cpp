@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "tutorial.h"
+
 namespace tracer {
 
 namespace {
@@ -188,7 +190,7 @@ inline bool hit_box(const BvhNode &n, Vec3 o, Vec3 inv, Interval range) {
 
 template <bool kAnyHit>
 bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, TriangleTest test,
-                   int skip_kind, int &tri) const {
+                   int skip_tri, int skip_kind, int &tri) const {
     if (nodes_.empty()) return false;
     Vec3 inv{1.0 / ray.d.x, 1.0 / ray.d.y, 1.0 / ray.d.z};
     ShearedRay sheared(ray);
@@ -201,12 +203,13 @@ bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, Tri
         if (hit_box(n, ray.o, inv, range)) {
             if (n.count > 0) {
                 for (int i = n.first; i < n.first + n.count; ++i) {
+                    if (i == skip_tri) continue;
                     if (kAnyHit && tris.groups[tris.group[i]].kind == skip_kind) continue;
                     Vec3 v0 = tris.vertex(i, 0), v1 = tris.vertex(i, 1), v2 = tris.vertex(i, 2);
                     double t;
                     bool hit = test == TriangleTest::kWatertight
                                    ? intersect_watertight(ray, sheared, v0, v1, v2, range, t)
-                                   : intersect_moller_trumbore(ray, v0, v1, v2, range, t);
+                                   : tutorial::triangle(ray, v0, v1, v2, range, t);
                     if (!hit) continue;
                     if (kAnyHit) return true;
                     range.hi = t, tri = i, found = true;
@@ -226,16 +229,16 @@ bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, Tri
 }
 
 bool Bvh::intersect(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,
-                    double &t_hit, int &tri) const {
-    if (!traverse<false>(tris, ray, range, test, -1, tri)) return false;
+                    int skip_tri, double &t_hit, int &tri) const {
+    if (!traverse<false>(tris, ray, range, test, skip_tri, -1, tri)) return false;
     t_hit = range.hi;
     return true;
 }
 
 bool Bvh::occluded(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,
-                   int skip_kind) const {
+                   int skip_tri, int skip_kind) const {
     int tri;
-    return traverse<true>(tris, ray, range, test, skip_kind, tri);
+    return traverse<true>(tris, ray, range, test, skip_tri, skip_kind, tri);
 }
 
 }  // namespace tracer

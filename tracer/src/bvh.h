@@ -19,7 +19,9 @@ struct BvhNode {
 };
 static_assert(sizeof(BvhNode) == 32, "nodes stay 32 bytes");
 
-enum class TriangleTest { kWatertight, kMollerTrumbore };
+// kWatertight: Woop, Benthin and Wald (2013) in double, the default.
+// kTutorial: Moller and Trumbore (1997) in single precision, as the tutorial.
+enum class TriangleTest { kWatertight, kTutorial };
 
 class Bvh {
   public:
@@ -32,13 +34,14 @@ class Bvh {
     // Reorders `tris` into leaf order and builds the tree over them.
     void build(TriangleSet &tris);
 
-    // Nearest triangle hit in range; `tri` receives its index.
+    // Nearest triangle hit in range, never triangle `skip_tri`; `tri` receives its index.
     bool intersect(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,
-                   double &t_hit, int &tri) const;
+                   int skip_tri, double &t_hit, int &tri) const;
 
-    // Any triangle hit in range, skipping triangles whose group kind is `skip_kind`.
+    // Any triangle hit in range, skipping triangle `skip_tri` and triangles whose
+    // group kind is `skip_kind` (a planted fault).
     bool occluded(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,
-                  int skip_kind) const;
+                  int skip_tri, int skip_kind) const;
 
     size_t node_count() const { return nodes_.size(); }
     size_t bytes() const { return nodes_.size() * sizeof(BvhNode); }
@@ -46,7 +49,7 @@ class Bvh {
   private:
     template <bool kAnyHit>
     bool traverse(const TriangleSet &tris, const Ray &ray, Interval &range, TriangleTest test,
-                  int skip_kind, int &tri) const;
+                  int skip_tri, int skip_kind, int &tri) const;
 
     std::vector<BvhNode> nodes_;
 };

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "offset.h"
+#include "spawn.h"
 
 namespace tracer {
 
@@ -10,7 +10,8 @@ namespace {
 
 // Direct light at a front-side hit p with shading normal n, from every light whose
 // open segment to p is unoccluded. Sets bit i of `shadowed` for an occluded light i.
-Vec3 direct_light(const Scene &scene, Vec3 p, Vec3 n, const Material &m, uint32_t &shadowed) {
+Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Material &m,
+                  uint32_t &shadowed) {
     Vec3 sum;
     const Faults &f = scene.faults;
     for (int i = 0; i < int(scene.lights.size()); ++i) {
@@ -20,9 +21,8 @@ Vec3 direct_light(const Scene &scene, Vec3 p, Vec3 n, const Material &m, uint32_
         double cos_theta = dot(n, to_light) / std::sqrt(r2);
         if (!(cos_theta > 0.0)) continue;  // facing away: no light, no shadow ray
         // Step 1: the shadow segment from just off the surface to just before the light.
-        Vec3 origin = offset_origin(p, n, to_light);
-        Ray shadow{origin, light.position - origin};
-        if (scene.occluded(shadow, Interval{0.0, kShadowSegmentEnd})) {
+        Spawned shadow = spawn_segment(scene, hit, p, n, light.position);
+        if (scene.occluded(shadow.ray, shadow.range, shadow.skip)) {
             shadowed |= 1u << i;
             continue;
         }
@@ -40,11 +40,13 @@ Vec3 direct_light(const Scene &scene, Vec3 p, Vec3 n, const Material &m, uint32_
 PathRecord trace_path(const Scene &scene, Ray ray) {
     PathRecord rec;
     Vec3 throughput{1, 1, 1};
+    Spawned next{ray, {0.0, kInfinity}, {}};
     for (int depth = 0;; ++depth) {
         // Step 1: nearest hit; a miss returns the background (after a reflection too).
         double t;
         PrimRef hit;
-        if (!scene.intersect(ray, Interval{0.0, kInfinity}, t, hit)) {
+        ray = next.ray;
+        if (!scene.intersect(ray, next.range, t, hit, next.skip)) {
             rec.radiance += throughput * scene.settings.background;
             return rec;
         }
@@ -53,7 +55,7 @@ PathRecord trace_path(const Scene &scene, Ray ray) {
         const Material &m = scene.materials[info.material];
         // Step 2: shading frame. One-sided back faces are black and reflect nothing;
         // two-sided ones face the viewer (so max(0, n.l) holds on both sides).
-        Vec3 p = scene.project(hit, ray.at(t));
+        Vec3 p = hit_point(scene, hit, ray, t);
         Vec3 n = scene.normal(hit, p);
         if (dot(n, ray.d) > 0.0) {
             if (!m.two_sided) return rec;
@@ -61,14 +63,14 @@ PathRecord trace_path(const Scene &scene, Ray ray) {
         }
         // Step 3: direct light from every point light.
         uint32_t shadowed = 0;
-        rec.radiance += throughput * direct_light(scene, p, n, m, shadowed);
+        rec.radiance += throughput * direct_light(scene, hit, p, n, m, shadowed);
         if (depth == 0) rec.shadowed = shadowed;
         // Step 4: one mirror ray, unless the path has hit max_depth surfaces.
         if (!(m.k > 0.0) || depth + 1 >= scene.settings.max_depth) return rec;
         Vec3 d = normalize(ray.d);
         Vec3 r = scene.faults.unmirrored_reflection ? d : d - n * (2.0 * dot(d, n));
         throughput = throughput * m.mirror_color * m.k;
-        ray = Ray{offset_origin(p, n, r), r};
+        next = spawn_towards(scene, hit, p, n, r);
         rec.reflected = true;
     }
 }

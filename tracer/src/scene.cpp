@@ -1,46 +1,79 @@
 #include "scene.h"
 
+#include "tutorial.h"
+
 namespace tracer {
 
-bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit) const {
+namespace {
+
+// One analytic primitive's test, robust or the tutorial's.
+bool hit_sphere(const Scene &s, int i, const Ray &ray, Interval range, double &t) {
+    const Sphere &p = s.spheres[i];
+    return s.numerics.tutorial_intersect ? tutorial::sphere(ray, p.center, p.radius, range, t)
+                                         : p.intersect(ray, range, t);
+}
+
+bool hit_plane(const Scene &s, int i, const Ray &ray, Interval range, double &t) {
+    const Plane &p = s.planes[i];
+    return s.numerics.tutorial_intersect ? tutorial::plane(ray, p.n, p.d, range, t)
+                                         : p.intersect(ray, range, t);
+}
+
+bool hit_cylinder(const Scene &s, int i, const Ray &ray, Interval range, double &t) {
+    const InfiniteCylinder &c = s.infinite_cylinders[i];
+    return s.numerics.tutorial_intersect
+               ? tutorial::cylinder(ray, c.center, c.radius, c.axis, range, t)
+               : c.intersect(ray, range, t);
+}
+
+}  // namespace
+
+bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit,
+                      PrimRef skip) const {
     bool found = false;
     double t;
     // Each kind's array in turn; `range.hi` shrinks to the nearest hit so far.
     for (int i = 0; i < int(spheres.size()); ++i)
-        if (spheres[i].intersect(ray, range, t)) range.hi = t, hit = {kSphere, i, 0}, found = true;
+        if (!skip.is(kSphere, i) && hit_sphere(*this, i, ray, range, t))
+            range.hi = t, hit = {kSphere, i, 0}, found = true;
     for (int i = 0; i < int(planes.size()); ++i)
-        if (planes[i].intersect(ray, range, t)) range.hi = t, hit = {kPlane, i, 0}, found = true;
+        if (!skip.is(kPlane, i) && hit_plane(*this, i, ray, range, t))
+            range.hi = t, hit = {kPlane, i, 0}, found = true;
     for (int i = 0; i < int(infinite_cylinders.size()); ++i)
-        if (infinite_cylinders[i].intersect(ray, range, t))
+        if (!skip.is(kCylinderInfinite, i) && hit_cylinder(*this, i, ray, range, t))
             range.hi = t, hit = {kCylinderInfinite, i, 0}, found = true;
     for (int i = 0; i < int(finite_cylinders.size()); ++i) {
         int part;
-        if (finite_cylinders[i].intersect_part(ray, range, t, part))
+        if (!skip.is(kCylinderFinite, i) && finite_cylinders[i].intersect_part(ray, range, t, part))
             range.hi = t, hit = {kCylinderFinite, i, part}, found = true;
     }
     int tri;
-    if (bvh.intersect(triangles, ray, range, triangle_test, t, tri))
+    int skip_tri = skip.kind == kTriangle || skip.kind == kMesh ? skip.index : -1;
+    if (bvh.intersect(triangles, ray, range, triangle_test, skip_tri, t, tri))
         range.hi = t, hit = {triangles.groups[triangles.group[tri]].kind, tri, 0}, found = true;
     if (found) t_hit = range.hi;
     return found;
 }
 
-bool Scene::occluded(const Ray &ray, Interval range) const {
+bool Scene::occluded(const Ray &ray, Interval range, PrimRef skip) const {
     double t;
-    int skip = faults.shadow_ignores_kind;
-    if (skip != kSphere)
-        for (const auto &s : spheres)
-            if (s.intersect(ray, range, t)) return true;
-    if (skip != kPlane)
-        for (const auto &p : planes)
-            if (p.intersect(ray, range, t)) return true;
-    if (skip != kCylinderInfinite)
-        for (const auto &c : infinite_cylinders)
-            if (c.intersect(ray, range, t)) return true;
-    if (skip != kCylinderFinite)
-        for (const auto &c : finite_cylinders)
-            if (c.intersect(ray, range, t)) return true;
-    return bvh.occluded(triangles, ray, range, triangle_test, skip);
+    int ignore = faults.shadow_ignores_kind;
+    if (ignore != kSphere)
+        for (int i = 0; i < int(spheres.size()); ++i)
+            if (!skip.is(kSphere, i) && hit_sphere(*this, i, ray, range, t)) return true;
+    if (ignore != kPlane)
+        for (int i = 0; i < int(planes.size()); ++i)
+            if (!skip.is(kPlane, i) && hit_plane(*this, i, ray, range, t)) return true;
+    if (ignore != kCylinderInfinite)
+        for (int i = 0; i < int(infinite_cylinders.size()); ++i)
+            if (!skip.is(kCylinderInfinite, i) && hit_cylinder(*this, i, ray, range, t))
+                return true;
+    if (ignore != kCylinderFinite)
+        for (int i = 0; i < int(finite_cylinders.size()); ++i)
+            if (!skip.is(kCylinderFinite, i) && finite_cylinders[i].intersect(ray, range, t))
+                return true;
+    int skip_tri = skip.kind == kTriangle || skip.kind == kMesh ? skip.index : -1;
+    return bvh.occluded(triangles, ray, range, triangle_test, skip_tri, ignore);
 }
 
 Vec3 Scene::normal(PrimRef ref, Vec3 p) const {

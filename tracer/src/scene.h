@@ -46,6 +46,22 @@ struct PrimRef {
     int kind = -1;
     int index = -1;
     int part = 0;
+
+    bool is(int k, int i) const { return kind == k && index == i; }
+};
+
+// How spawned rays (shadow and reflection) leave a surface.
+enum class Offset {
+    kRobust,    // project the hit onto its surface, offset relative to |p| (offset.h)
+    kEpsilon,   // the raw hit point, rays start at a fixed t epsilon (a common textbook fix)
+    kSkipSelf,  // the raw hit point, the primitive hit is skipped (the tutorial's IsShadowed)
+};
+
+// The numerical choices; the defaults are the robust ones, the others exist to
+// show in the hard-case suite what they cost.
+struct Numerics {
+    bool tutorial_intersect = false;  // the tutorial's single-precision textbook intersections
+    Offset offset = Offset::kRobust;
 };
 
 // Per-primitive attributes shared by every kind.
@@ -62,6 +78,7 @@ struct Scene {
     TriangleSet triangles;  // explicit triangles and meshes, in one BVH
     Bvh bvh;
     TriangleTest triangle_test = TriangleTest::kWatertight;
+    Numerics numerics;
     // PrimInfo per analytic primitive, one array per kind; triangles carry theirs in groups.
     std::vector<PrimInfo> info[kCylinderFinite + 1];
     std::vector<Material> materials;
@@ -78,11 +95,12 @@ struct Scene {
         return info[ref.kind][ref.index];
     }
 
-    // Nearest hit in range; returns false on a miss.
-    bool intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit) const;
+    // Nearest hit in range, never on primitive `skip`; returns false on a miss.
+    bool intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit,
+                   PrimRef skip = {}) const;
 
-    // Whether anything blocks the ray within range (any hit, not the nearest).
-    bool occluded(const Ray &ray, Interval range) const;
+    // Whether anything but `skip` blocks the ray within range (any hit, not the nearest).
+    bool occluded(const Ray &ray, Interval range, PrimRef skip = {}) const;
 
     // Geometric (unflipped) unit normal, and the hit point moved onto the surface.
     Vec3 normal(PrimRef ref, Vec3 p) const;

@@ -52,27 +52,6 @@ inline bool intersect_watertight(const Ray &ray, const ShearedRay &s, Vec3 v0, V
     return true;
 }
 
-// The tutorial's algorithm, Moller and Trumbore (1997), kept for the hard-case
-// suite to show where it fails (rays through shared edges and vertices).
-inline bool intersect_moller_trumbore(const Ray &ray, Vec3 v0, Vec3 v1, Vec3 v2, Interval range,
-                                      double &t_hit) {
-    Vec3 e1 = v1 - v0, e2 = v2 - v0;
-    Vec3 p = cross(ray.d, e2);
-    double det = dot(e1, p);
-    if (det == 0.0) return false;
-    double inv_det = 1.0 / det;
-    Vec3 sv = ray.o - v0;
-    double u = dot(sv, p) * inv_det;
-    if (u < 0.0 || u > 1.0) return false;
-    Vec3 q = cross(sv, e1);
-    double v = dot(ray.d, q) * inv_det;
-    if (v < 0.0 || u + v > 1.0) return false;
-    double t = dot(e2, q) * inv_det;  // negative t is behind the origin (the tutorial's warning)
-    if (!range.contains(t)) return false;
-    t_hit = t;
-    return true;
-}
-
 // Which material, scene object and kind (triangle or mesh) a group of triangles has.
 struct TriangleGroup {
     int material;
