@@ -26,8 +26,17 @@ target_compile_options(tracer_core PRIVATE -Wall -Wextra)
 
 option(TRACER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(TRACER_SANITIZE)
-  target_compile_options(tracer_core PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_compile_options(tracer_core PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=all
+                         -fno-omit-frame-pointer)
   target_link_options(tracer_core PUBLIC -fsanitize=address,undefined)
+endif()
+
+# A plain C++ driver of the core for the sanitizers and valgrind (make sanitize).
+option(TRACER_BUILD_TESTS "Build the C++ smoke test of the core" OFF)
+if(TRACER_BUILD_TESTS)
+  add_executable(core_smoke tests/cpp/core_smoke.cpp)
+  target_include_directories(core_smoke PRIVATE tracer/src)
+  target_link_libraries(core_smoke PRIVATE tracer_core)
 endif()
 
 nanobind_add_module(_core NB_STATIC tracer/src/bindings.cpp)

@@ -2,10 +2,10 @@
 # Both install what they need first, so they work on a fresh machine.
 PYTHON ?= python3
 REPORT ?= reports/latest
-APT_PACKAGES = libllvm19 chromium chromium-driver clang-format
+APT_PACKAGES = libllvm19 chromium chromium-driver clang-format valgrind
 SETUP_STAMP = build/.setup-done
 
-.PHONY: setup conform test lint format sanitize
+.PHONY: setup conform test pytest lint format sanitize
 
 # Debian's libllvm19 lets Mitsuba's llvm_ad_rgb variant run (libLLVM 14/15 fail);
 # chromium drives the report's browser test.
@@ -25,8 +25,32 @@ setup: $(SETUP_STAMP)
 conform: setup
 	tracer conform --report $(REPORT)
 
-test: setup lint
+test: setup lint pytest sanitize
+
+pytest: setup
 	$(PYTHON) -m pytest -n 2 --junitxml=build/junit.xml
+
+# The C++ core under AddressSanitizer + UndefinedBehaviorSanitizer (the C++
+# smoke driver, then the tracer's tests against a sanitized extension in a
+# clean venv) and under valgrind memcheck (the smoke driver's renders).
+SAN = build/sanitize
+SAN_ENV = LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-name=libubsan.so)" \
+	ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+sanitize: setup
+	cmake -S . -B $(SAN) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRACER_SANITIZE=ON \
+	  -DTRACER_BUILD_TESTS=ON -DPython_EXECUTABLE=$$(command -v $(PYTHON)) >/dev/null
+	cmake --build $(SAN) >/dev/null
+	$(SAN)/core_smoke
+	cmake -S . -B build/valgrind -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRACER_BUILD_TESTS=ON \
+	  -DPython_EXECUTABLE=$$(command -v $(PYTHON)) >/dev/null
+	cmake --build build/valgrind --target core_smoke >/dev/null
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite -q build/valgrind/core_smoke
+	rm -rf $(SAN)/pkg && mkdir -p $(SAN)/pkg/tracer
+	cp tracer/*.py $(SAN)/pkg/tracer/ && cp $(SAN)/_core*.so $(SAN)/pkg/tracer/
+	test -x $(SAN)/venv/bin/python || $(PYTHON) -m venv $(SAN)/venv
+	$(SAN)/venv/bin/pip install -q numpy pillow OpenEXR plyfile pytest hypothesis
+	cd $(SAN) && $(SAN_ENV) PYTHONPATH=pkg:$(CURDIR) TRACER_FUZZ_EXAMPLES=200 venv/bin/python \
+	  -m pytest $(CURDIR)/tests/tracer -q -p no:cacheprovider --import-mode=importlib
 
 lint: setup
 	$(PYTHON) -m ruff check .

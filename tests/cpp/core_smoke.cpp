@@ -1,0 +1,110 @@
+// A plain C++ driver of the core, for AddressSanitizer, UndefinedBehaviorSanitizer
+// and valgrind: every primitive kind, a mesh in a BVH, every numerics mode, a
+// multi-threaded render with reflections, and batch queries. Exits non-zero when
+// an image is not finite or two thread counts disagree.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "queries.h"
+#include "render.h"
+
+using namespace tracer;
+
+namespace {
+
+void add_icosahedron(Scene &s, Vec3 c, double r, int group) {
+    const double t = (1 + std::sqrt(5.0)) / 2;
+    const double v[12][3] = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                             {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                             {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    const int f[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                          {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                          {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                          {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+    int base = int(s.triangles.vertices.size());
+    for (auto &p : v) s.triangles.vertices.push_back(c + normalize({p[0], p[1], p[2]}) * r);
+    for (auto &tri : f) {
+        for (int k = 0; k < 3; ++k) s.triangles.indices.push_back(base + tri[k]);
+        s.triangles.group.push_back(group);
+    }
+}
+
+Scene make_scene(Numerics numerics) {
+    Scene s;
+    s.spheres.push_back({{0, 1, 0}, 1.0});
+    s.info[kSphere].push_back({1, 0});
+    s.planes.push_back({{0, 1, 0}, 0.0});
+    s.info[kPlane].push_back({0, 1});
+    s.infinite_cylinders.push_back({{3, 0, 3}, 0.4, 1});
+    s.info[kCylinderInfinite].push_back({0, 2});
+    FiniteCylinder fc;
+    fc.p0 = {-2, 0, -1};
+    fc.axis = {0, 1, 0};
+    fc.e1 = {1, 0, 0};
+    fc.e2 = {0, 0, -1};
+    fc.height = 1.5;
+    fc.radius = 0.4;
+    fc.caps = true;
+    s.finite_cylinders.push_back(fc);
+    s.info[kCylinderFinite].push_back({0, 3});
+    s.triangles.groups.push_back({0, 4, kMesh});
+    add_icosahedron(s, {2, 0.7, -1}, 0.7, 0);
+    s.bvh.build(s.triangles);
+    s.materials.push_back({{0.7, 0.7, 0.7}, 0.2, {1, 1, 1}, false});
+    s.materials.push_back({{0, 0, 0}, 1.0, {0.9, 0.8, 0.5}, true});
+    s.lights.push_back({{-4, 6, -4}, {100, 90, 80}});
+    s.lights.push_back({{4, 4, -2}, {40, 50, 60}});
+    s.camera = Camera::look_at({0, 2.5, -8}, {0, 0.8, 0}, {0, 1, 0}, 50, 48, 36);
+    s.settings.spp = 4;
+    s.settings.max_depth = 5;
+    s.settings.background = {0.1, 0.1, 0.2};
+    s.numerics = numerics;
+    if (numerics.tutorial_intersect) s.triangle_test = TriangleTest::kTutorial;
+    return s;
+}
+
+bool render(const Scene &s, int threads, std::vector<float> &image) {
+    RenderJob job(s, threads);
+    job.start();
+    while (!job.wait(0.01)) {
+    }
+    image = job.output().image;
+    for (float x : image)
+        if (!std::isfinite(x)) return false;
+    return true;
+}
+
+}  // namespace
+
+int main() {
+    int failures = 0;
+    const Numerics modes[] = {{false, Offset::kRobust},
+                              {false, Offset::kEpsilon},
+                              {true, Offset::kEpsilon},
+                              {true, Offset::kSkipSelf}};
+    for (const Numerics &mode : modes) {
+        Scene s = make_scene(mode);
+        std::vector<float> one, three;
+        if (!render(s, 1, one) || !render(s, 3, three)) ++failures, std::puts("non-finite image");
+        if (one.size() != three.size() || std::memcmp(one.data(), three.data(), one.size() * 4))
+            ++failures, std::puts("thread counts disagree");
+        for (int i = 0; i < 200; ++i) {
+            double a = i * 0.1;
+            Ray ray{{0, 2.5, -8}, {std::sin(a), -0.3, std::cos(a)}};
+            shadow_query(s, ray, {0, 6, 0});
+            bounce_query(s, ray, 8);
+        }
+    }
+    // A job destroyed mid-render must stop and join its workers cleanly.
+    {
+        Scene s = make_scene({});
+        s.settings.spp = 1024;
+        RenderJob job(s, 2);
+        job.start();
+        job.wait(0.02);
+        job.cancel();
+    }
+    std::printf("core smoke: %s\n", failures ? "FAILED" : "ok");
+    return failures ? 1 : 0;
+}
