@@ -37,11 +37,13 @@ def build_core_scene(
     seed: int = 0,
     faults: Iterable[str] = (),
     numerics: str = "robust",
+    adaptive: bool = False,
 ) -> _core.Scene:
     """The core's copy of `scene`, rendered at `spp` (default: the scene's) with `seed`.
 
     `numerics` (see `tracer.numerics.NUMERICS`) picks the robust algorithms or one
-    of the textbook ones the hard-case suite compares them with.
+    of the textbook ones the hard-case suite compares them with; `adaptive` takes
+    the full spp only where a pilot pass finds pixels that differ (render.h).
     """
     tutorial, offset = numerics_flags(numerics)
     mat_index = {name: i for i, name in enumerate(scene.materials)}
@@ -110,9 +112,10 @@ def build_core_scene(
                     *settings.background,
                     settings.falloff == "inverse-square",
                     seed,
+                    adaptive,
                 ]
             ],
-            7,
+            8,
         ),
         core_faults(faults),
     )

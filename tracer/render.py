@@ -31,6 +31,7 @@ class RenderResult:
     kinds : uint8 (H, W), bit `KIND_CODE[k]` where any sample first hit a primitive of kind k.
     shadowed : uint32 (H, W), bit i where light i was occluded at any sample's first hit.
     reflected : bool (H, W), where any sample took a reflected ray.
+    samples : int32 (H, W), samples traced per pixel (spp, or fewer where adaptive).
     """
 
     image: np.ndarray
@@ -38,10 +39,17 @@ class RenderResult:
     kinds: np.ndarray
     shadowed: np.ndarray
     reflected: np.ndarray
+    samples: np.ndarray
     spp: int
     seed: int
     seconds: float
     faults: tuple[str, ...] = ()
+    adaptive: bool = False
+
+    @property
+    def mean_spp(self) -> float:
+        """Samples actually traced per pixel, on average."""
+        return float(self.samples.mean())
 
 
 def _check_arguments(scene: Scene, spp: int | None, seed: int, threads: int | None) -> int:
@@ -63,6 +71,7 @@ def render(
     faults: Iterable[str] = (),
     progress: Callable[[float], None] | None = None,
     numerics: str = "robust",
+    adaptive: bool = False,
 ) -> RenderResult:
     """Render `scene` with the tracer.
 
@@ -74,6 +83,8 @@ def render(
     faults : planted faults (`tracer.faults.FAULTS`), a testing aid only.
     progress : called with the finished fraction while the render runs.
     numerics : "robust" (default) or a textbook mode of `tracer.numerics`, for comparisons.
+    adaptive : trace a 2 x 2 pilot per pixel and the full spp only where the pilot
+        finds an edge (its samples or neighbours saw different surfaces or shadows).
 
     A KeyboardInterrupt stops the workers within one tile and is re-raised.
 
@@ -85,7 +96,9 @@ def render(
     """
     spp = _check_arguments(scene, spp, seed, threads)
     faults = tuple(faults)
-    core = build_core_scene(scene, spp=spp, seed=seed, faults=faults, numerics=numerics)
+    core = build_core_scene(
+        scene, spp=spp, seed=seed, faults=faults, numerics=numerics, adaptive=adaptive
+    )
     job = _core.RenderJob(core, threads or 0)
     start = time.perf_counter()
     job.start()
@@ -100,7 +113,17 @@ def render(
     seconds = time.perf_counter() - start
     if progress:
         progress(1.0)
-    image, obj, kinds, shadowed, reflected = job.outputs()
+    image, obj, kinds, shadowed, reflected, samples = job.outputs()
     return RenderResult(
-        image, obj, kinds, shadowed, reflected.astype(bool), spp, seed, seconds, faults
+        image,
+        obj,
+        kinds,
+        shadowed,
+        reflected.astype(bool),
+        samples,
+        spp,
+        seed,
+        seconds,
+        faults,
+        adaptive,
     )

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "sampler.h"
 #include "spawn.h"
 
 namespace tracer {
@@ -48,6 +49,7 @@ PathRecord trace_path(const Scene &scene, Ray ray) {
         ray = next.ray;
         if (!scene.intersect(ray, next.range, t, hit, next.skip)) {
             rec.radiance += throughput * scene.settings.background;
+            rec.signature = mix64(rec.signature ^ 0x5bd1e995u);  // the miss, as a last event
             return rec;
         }
         const PrimInfo &info = scene.info_of(hit);
@@ -57,13 +59,18 @@ PathRecord trace_path(const Scene &scene, Ray ray) {
         // two-sided ones face the viewer (so max(0, n.l) holds on both sides).
         Vec3 p = hit_point(scene, hit, ray, t);
         Vec3 n = scene.normal(hit, p);
-        if (dot(n, ray.d) > 0.0) {
+        bool back = dot(n, ray.d) > 0.0;
+        uint64_t event = uint64_t(hit.kind) | uint64_t(hit.part) << 4 | uint64_t(back) << 6 |
+                         uint64_t(uint32_t(hit.index)) << 8;
+        rec.signature = mix64(rec.signature ^ event);
+        if (back) {
             if (!m.two_sided) return rec;
             n = -n;
         }
         // Step 3: direct light from every point light.
         uint32_t shadowed = 0;
         rec.radiance += throughput * direct_light(scene, hit, p, n, m, shadowed);
+        rec.signature = mix64(rec.signature ^ shadowed);
         if (depth == 0) rec.shadowed = shadowed;
         // Step 4: one mirror ray, unless the path has hit max_depth surfaces.
         if (!(m.k > 0.0) || depth + 1 >= scene.settings.max_depth) return rec;

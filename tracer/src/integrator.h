@@ -15,6 +15,10 @@ struct PathRecord {
     int first_object = -1;   // scene object of the first hit
     uint32_t shadowed = 0;   // bit i: light i occluded at the first, front-facing hit
     bool reflected = false;  // a reflected ray was traced
+    // What the path met: a hash of each surface hit (kind, index, part, side) and
+    // each light's visibility there. Two samples with equal signatures saw the same
+    // primitives and shadows, so the radiance between them varies smoothly.
+    uint64_t signature = 0;
 };
 
 PathRecord trace_path(const Scene &scene, Ray ray);

@@ -38,6 +38,7 @@ struct Settings {
     Vec3 background;
     bool inverse_square = true;
     uint64_t seed = 0;
+    bool adaptive = false;  // spp only where a pilot pass finds pixels that differ
 };
 
 // Which primitive a hit is on: its kind, its index within that kind's array and,
