@@ -7,7 +7,7 @@
 | finite cylinder  | `cylinder` (p0, p1, radius) + a `disk` per cap, normals outward   |
 | triangles        | one in-memory `Mesh` per material, no vertex normals (face normals)|
 | mesh             | an in-memory `Mesh` from its arrays, no vertex normals           |
-| plane            | `rectangle` stand-in (see `reference.standins`)                  |
+| plane            | tiled in-memory `Mesh` stand-in (see `reference.standins`)       |
 | infinite cylinder| `cylinder` stand-in (see `reference.standins`)                   |
 | material         | `diffuse` (k=0), `conductor` "none" (k=1), else `blendbsdf`(k)    |
 | light            | `point`, intensity = intensity * color                           |
@@ -15,6 +15,12 @@
 Shape ids encode nothing; `shape_kinds` maps each id to its primitive kind code,
 and the integrator reads that map. There is no `constant` emitter: the
 background is the integrator's miss radiance.
+
+Load the dictionary with `load_scene_dict` (``mi.load_dict(..., optimize=False)``):
+Mitsuba's default optimisation merges every mesh that shares a BSDF into one
+shape with an empty id (two planes of one material, or a plane and a triangle),
+which loses the shape-to-kind map. The scene asks Embree for robust
+(watertight) intersections, so no ray slips through a shared mesh edge.
 """
 
 from __future__ import annotations
@@ -25,7 +31,7 @@ from dataclasses import dataclass
 import mitsuba as mi
 import numpy as np
 
-from reference.standins import StandIn, axis_vector, farthest_distance, stand_ins
+from reference.standins import StandIn, axis_vector, farthest_distance, plane_mesh, stand_ins
 from reference.variant import choose_variant
 from tracer.scene import (
     KIND_CODE,
@@ -118,11 +124,6 @@ def _finite_cylinder(obj: FiniteCylinder, bsdf: dict, sid: str) -> dict[str, dic
     return out
 
 
-def _plane(stand: StandIn, obj: Plane, bsdf: dict) -> dict:
-    matrix = frame_matrix(np.asarray(stand.centre), obj.normal, stand.half_size)
-    return {"type": "rectangle", "to_world": _transform(matrix), "bsdf": bsdf}
-
-
 def _infinite_cylinder(stand: StandIn, obj: InfiniteCylinder, bsdf: dict) -> dict:
     half = stand.half_size * axis_vector(obj.axis)
     centre = np.asarray(stand.centre)
@@ -136,7 +137,7 @@ def shape_id(index: int, kind: str) -> str:
 
 
 def mesh_data(scene: Scene) -> list[MeshData]:
-    """Triangles grouped per material, then each mesh object, as Mitsuba-ready arrays."""
+    """Mitsuba-ready arrays: triangles grouped per material, each mesh, each plane stand-in."""
     out = []
     groups: dict[str, list[np.ndarray]] = {}
     for obj in scene.objects:
@@ -159,6 +160,12 @@ def mesh_data(scene: Scene) -> list[MeshData]:
                     scene.material_of(obj),
                 )
             )
+    for stand in stand_ins(scene):
+        obj = scene.objects[stand.object_index]
+        if isinstance(obj, Plane):
+            vertices, faces = plane_mesh(stand, obj)
+            sid = shape_id(stand.object_index, obj.kind)
+            out.append(MeshData(sid, obj.kind, vertices, faces, scene.material_of(obj)))
     return out
 
 
@@ -187,8 +194,6 @@ def shapes_dict(scene: Scene, mesh_builder: MeshBuilder = in_memory_mesh) -> dic
                         "bsdf": bsdf}  # fmt: skip
         elif isinstance(obj, FiniteCylinder):
             out.update(_finite_cylinder(obj, bsdf, sid))
-        elif isinstance(obj, Plane):
-            out[sid] = _plane(stands[index], obj, bsdf)
         elif isinstance(obj, InfiniteCylinder):
             out[sid] = _infinite_cylinder(stands[index], obj, bsdf)
     for data in mesh_data(scene):
@@ -206,8 +211,8 @@ def shape_kinds(scene: Scene) -> dict[str, int]:
     """
     out: dict[str, int] = {}
     for index, obj in enumerate(scene.objects):
-        if isinstance(obj, Triangle | Mesh):
-            continue
+        if isinstance(obj, Triangle | Mesh | Plane):
+            continue  # in mesh_data
         sid = shape_id(index, obj.kind)
         out[sid] = KIND_CODE[obj.kind]
         if isinstance(obj, FiniteCylinder) and obj.caps:
@@ -309,12 +314,23 @@ def scene_to_dict(
 
     Examples
     --------
-    >>> mi_scene = mi.load_dict(scene_to_dict(scene, spp=16))  # doctest: +SKIP
+    >>> mi_scene = load_scene_dict(scene_to_dict(scene, spp=16))  # doctest: +SKIP
     """
     if mi.variant() is None:
         choose_variant()
     out = {"type": "scene", "integrator": integrator or whitted_dict(scene)}
+    out["embree_use_robust_intersections"] = True
     out["sensor"] = sensor_dict(scene, spp, seed, sampler)
     out.update(lights_dict(scene))
     out.update(shapes_dict(scene, mesh_builder))
     return out
+
+
+def load_scene_dict(spec: dict):
+    """`mi.load_dict` without the optimisation that merges meshes sharing a BSDF.
+
+    A merged shape has an empty id and may mix primitive kinds (a plane and a
+    triangle of one material), so the Whitted integrator could not name the
+    kind of a hit.
+    """
+    return mi.load_dict(spec, optimize=False)

@@ -6,8 +6,11 @@ compute smooth vertex normals, which the model does not have). Where stock
 Mitsuba computes the model exactly (no reflection, inverse-square falloff) the
 integrator is `path` with `max_depth = 2`, so the file renders in plain
 Mitsuba; otherwise it names the project's Python plugin `whitted_ref`, which
-must be registered (`reference.integrator.register()`) before loading. Every
-file is written to a temporary name and moved into place.
+must be registered (`reference.integrator.register()`) before loading. Load
+it with ``mi.load_file(path, optimize=False)``: the default optimisation merges
+meshes that share a BSDF into one shape with an empty id, which `whitted_ref`
+refuses (it cannot name that shape's primitive kind). Every file is written to
+a temporary name and moved into place.
 """
 
 from __future__ import annotations
@@ -136,7 +139,7 @@ def export_xml(scene: Scene, path: str | os.PathLike, spp: int | None = None) ->
 
     Examples
     --------
-    >>> mi.load_file(str(export_xml(scene, "scene.xml")))  # doctest: +SKIP
+    >>> mi.load_file(str(export_xml(scene, "scene.xml")), optimize=False)  # doctest: +SKIP
     """
     choose_variant(mi.variant())
     path = Path(path)
@@ -156,7 +159,8 @@ def export_xml(scene: Scene, path: str | os.PathLike, spp: int | None = None) ->
         root.append(
             ET.Comment(
                 " whitted_ref is the project's Python integrator plugin: call "
-                "reference.integrator.register() before mi.load_file "
+                "reference.integrator.register() before mi.load_file, and load "
+                "with optimize=False (merged meshes lose their ids) "
             )
         )
     else:

@@ -93,20 +93,38 @@ def _make_class() -> type:
 
         # -- per-scene tables, built on first use ------------------------------
         def _prepare(self, scene):
-            # Keyed by id, not the scene itself: the scene owns this integrator,
-            # and holding it would make a cycle through C++ that never frees.
-            if self._prepared is not None and self._prepared[0] == id(scene):
-                return self._prepared[1:]
+            """Emitters (by id), BSDF component count and kind table of `scene`.
+
+            Cached on the identity of the scene's shapes and emitters, not on
+            `id(scene)`: a Python id is reused once its object is freed, so a
+            later scene could find an earlier scene's table. The cache holds
+            the shape and emitter objects themselves, so none of them can be
+            freed and replaced by another at the same address while the entry
+            lives; and the table is a function of exactly those objects (and of
+            this integrator's own `shape_kinds`). Holding them makes no cycle:
+            the scene owns this integrator, but no shape or emitter refers back.
+            """
+            shapes = list(scene.shapes())
             emitters = sorted(scene.emitters(), key=lambda e: e.id())
+            key = shapes + emitters
+            cached = self._prepared
+            if cached is not None and len(cached[0]) == len(key):
+                if all(a is b for a, b in zip(cached[0], key, strict=True)):
+                    return cached[1:]
             if len(emitters) != self.light_count:
                 raise ValueError(f"scene has {len(emitters)} emitters, expected {self.light_count}")
-            shapes = list(scene.shapes())
             missing = [s.id() for s in shapes if s.id() not in self.kinds]
             if missing:
-                raise ValueError(f"no primitive kind given for shapes {missing}")
+                hint = ""
+                if "" in missing:
+                    hint = (
+                        "; a shape with an empty id is Mitsuba's merge of meshes sharing "
+                        "a BSDF: load with optimize=False (reference.convert.load_scene_dict)"
+                    )
+                raise ValueError(f"no primitive kind given for shapes {missing}{hint}")
             components = max((s.bsdf().component_count() for s in shapes), default=1)
             table = self._kind_table(shapes)
-            self._prepared = (id(scene), emitters, components, table)
+            self._prepared = (key, emitters, components, table)
             return emitters, components, table
 
         def _kind_table(self, shapes):

@@ -16,7 +16,7 @@ import drjit as dr
 import mitsuba as mi
 import numpy as np
 
-from reference.convert import scene_to_dict
+from reference.convert import load_scene_dict, scene_to_dict
 from reference.integrator import mask_channel_names, register
 from reference.variant import choose_variant
 from tracer.scene import KIND_CODE, PRIMITIVE_KINDS, Scene
@@ -150,7 +150,7 @@ def render_reference(
     spp = int(spp or scene.render.spp)
     cam = scene.camera
     per_pass = pass_spp(spp, cam.width * cam.height, sampler)
-    mi_scene = mi.load_dict(scene_to_dict(scene, per_pass, seed, sampler))
+    mi_scene = load_scene_dict(scene_to_dict(scene, per_pass, seed, sampler))
     jit = dr.is_jit_v(mi.Float)
     if jit:
         dr.kernel_history()  # reading the history empties it

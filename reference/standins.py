@@ -1,24 +1,48 @@
 """Finite stand-ins for the infinite primitives, sized so nobody can see the edge.
 
 Mitsuba has no infinite plane or infinite cylinder, so each becomes a large
-`rectangle` or `cylinder`. What a stand-in lacks is the part of the infinite
-surface beyond its edge; seen from a point at height h above a plane, that part
-lies within an angle atan(h / (distance to the edge)) of the horizon. The
-stand-in is made large enough that this angle is under a quarter of a pixel
-from the camera and from every finite object (where shadow and reflected rays
-start), reaches under every light (so it shadows what the infinite surface
-would), and is centred on the camera so its float32 coordinates stay small
-where the image looks closely. Mitsuba recomputes a rectangle's hit point from
-its corners, so that point carries an error of about half_size * 2^-24 along the
-plane (measured: a 2048 rectangle against a 64 one changes plane pixels by
-7.5e-5 relative on average); Mitsuba's cylinder shows no such error.
+finite shape. What a stand-in lacks is the part of the infinite surface beyond
+its edge; seen from a point at height h above a plane, that part lies within an
+angle atan(h / (distance to the edge)) of the horizon. The stand-in is made
+large enough that this angle is under a quarter of a pixel from the camera and
+from every finite object (where shadow and reflected rays start), and reaches
+under every light (so it shadows what the infinite surface would).
+
+Plane: a tiled mesh, not one `rectangle` (a departure from DESIGN.md's
+"Mitsuba mapping", which names a rectangle). Mitsuba recomputes a triangle's
+hit point from its vertices in float32, p = b0 p0 + b1 p1 + b2 p2, so the point
+is off the surface by up to a few |vertex| * 2^-24, and Embree's own ray-triangle
+test errs in proportion to the vertices' distance too; Mitsuba's ray offset is
+only (1 + max|p|) * 1500 * 2^-24. One 4096-unit rectangle under the camera
+(the former stand-in) puts hit points near the world origin up to 2.4e-4 off
+the surface, where the offset is 9e-5: shadow rays start below the surface and
+the lit plane speckles with false self-shadow (scenes/plane-abcd.toml: 6% of
+pixels at 16 spp; 14% with Embree's default, non-robust test). So the plane is
+tiled: 2 x 2 square tiles of side `tile_size` around the point of the plane
+nearest the world origin (`centre`), then rings of 12 tiles, each ring's tiles
+twice the size of the last, out to `half_size`. A tile in a ring at distance R
+from the centre has vertices within 2.9 R of it, so |vertex| / (1 + |p|) stays
+under 7 on every tile and the hit error a few percent of the offset
+everywhere. Tiles share exact float32 vertices (one mesh, no T-junctions: a
+tile's edge that meets two smaller tiles carries their shared corner), and the
+scene asks Embree for robust intersections, which are watertight along shared
+edges (without them 10% of rays aimed exactly at an edge slip through). At a
+vertex itself even robust Embree lets about 1 in 1000 rays aimed within 1e-7
+relative of it through, as in any Mitsuba mesh.
+
+Infinite cylinder: one long `cylinder`. Mitsuba's cylinder takes its hit point
+from the ray, p = o + t d, whose error is a few ulps of |p|, far inside the
+offset; its length adds no error (measured: no false self-shadow at 8192).
 
 | quantity        | meaning                                                     |
 |-----------------|-------------------------------------------------------------|
-| `half_size`     | rectangle half-width, or cylinder half-length (scene units) |
-| `centre`        | rectangle centre, or cylinder mid-point                     |
+| `half_size`     | plane mesh half-width, or cylinder half-length (scene units)|
+| `centre`        | plane tiling centre, or cylinder mid-point                  |
 | `gap_pixels`    | widest angle the missing part spans, in camera pixels       |
 | `capped`        | True when `MAX_HALF_SIZE` stopped the growth (gap too wide) |
+| `tile_size`     | side of the smallest (centre) tiles; 0 for a cylinder       |
+| `rings`         | rings of doubling tiles around the centre 2 x 2; 0 untiled  |
+| `tiles`         | square tiles in all (4 + 12 per ring); 1 for a cylinder     |
 """
 
 from __future__ import annotations
@@ -41,14 +65,21 @@ from tracer.scene import (
 )
 
 # The part of an infinite surface a stand-in lacks must span under this many
-# pixels, so it can change a pixel's coverage by at most a quarter.
-GAP_PIXELS_MAX = 0.25
+# pixels. DESIGN.md allows a quarter, but a quarter-pixel gap at the horizon
+# changes the coverage of a whole row of pixels by up to a quarter (sky for
+# floor): measured Delta E mean +0.015 on scenes/mirror-sphere.toml at a gap
+# of 0.15. The tiled plane and the cylinder cost no precision for their size,
+# so the gap is held to 1/64 pixel (about 16x the size: 4 more rings of tiles).
+GAP_PIXELS_MAX = 1.0 / 64.0
 # Smallest half-size: a stand-in is never smaller than this even when seen edge-on
 # from a viewpoint in its own plane (h = 0 gives no lower bound otherwise).
 MIN_HALF_SIZE = 100.0
 # Largest half-size: DESIGN.md promises no clipping within 1e6 units, and beyond
 # that float32 hit points (ulp 0.06 at 1e6) are no longer worth the area.
 MAX_HALF_SIZE = 1.0e6
+# Side of a plane stand-in's centre tiles (or the plane's distance from the
+# origin, if larger): at 1 the vertices near the origin are within 1.5 of it.
+TILE_SIZE_MIN = 1.0
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
@@ -63,6 +94,9 @@ class StandIn:
     half_size: float
     gap_pixels: float
     capped: bool
+    tile_size: float = 0.0
+    rings: int = 0
+    tiles: int = 1
 
 
 def pixel_angle(scene: Scene) -> float:
@@ -120,10 +154,9 @@ def _gap_pixels(heights, offsets, half_size: float, pixel: float) -> float:
 def _snap(size: float) -> float:
     """Round up to a power of two.
 
-    Mitsuba recomputes a stand-in's hit point from its corners, so the point's
-    float32 error grows with the size (about half_size * 2^-24, 1e-4 at 2048);
-    a power-of-two size makes the scale exact and keeps the geometry, hence that
-    rounding, the same when a light or an object moves a little.
+    A power-of-two size makes the tiling's ring sizes exact binary fractions
+    and keeps the geometry, hence its float32 rounding, the same when a light
+    or an object moves a little.
     """
     return 2.0 ** math.ceil(math.log2(size))
 
@@ -135,18 +168,110 @@ def _size(heights, offsets, scene: Scene) -> tuple[float, float, bool]:
     return half, _gap_pixels(heights, offsets, half, pixel), need > MAX_HALF_SIZE
 
 
-def plane_stand_in(scene: Scene, index: int, plane: Plane) -> StandIn:
-    """The `rectangle` for an infinite plane, centred below the camera."""
+def _unit_plane(plane: Plane) -> tuple[np.ndarray, float]:
     length = float(np.linalg.norm(plane.normal))
-    n, d = np.asarray(plane.normal) / length, plane.d / length
+    return np.asarray(plane.normal, dtype=float) / length, plane.d / length
+
+
+def ring_levels(tile_size: float, half_size: float) -> list[float]:
+    """Half-widths of the centre square and of each ring: doubling, the last clamped.
+
+    Examples
+    --------
+    >>> ring_levels(1.0, 8.0)
+    [1.0, 2.0, 4.0, 8.0]
+    >>> ring_levels(1.0, 100.0)[-2:]
+    [64.0, 100.0]
+    """
+    levels = [min(tile_size, half_size)]
+    while levels[-1] < half_size:
+        levels.append(min(2.0 * levels[-1], half_size))
+    return levels
+
+
+def plane_stand_in(scene: Scene, index: int, plane: Plane) -> StandIn:
+    """The tiled mesh for an infinite plane, centred on its point nearest the origin."""
+    n, d = _unit_plane(plane)
     points = viewpoints(scene)
     lights = _lights(scene)
     heights = np.concatenate([np.abs(points @ n + d), np.zeros(len(lights))])
-    centre = points[0] - (points[0] @ n + d) * n
+    # Mitsuba's ray offset grows with |p|, so precision matters most near the
+    # world origin: the tiling is finest there.
+    centre = -d * n
     along = np.concatenate([points, lights]) - centre
     along -= np.outer(along @ n, n)
     half, gap, capped = _size(heights, np.linalg.norm(along, axis=1), scene)
-    return StandIn(index, plane.kind, "rectangle", tuple(centre.tolist()), half, gap, capped)
+    tile = min(_snap(max(TILE_SIZE_MIN, abs(d))), half)
+    rings = len(ring_levels(tile, half)) - 1
+    return StandIn(index, plane.kind, "mesh", tuple(centre.tolist()), half, gap, capped,
+                   tile, rings, 4 + 12 * rings)  # fmt: skip
+
+
+def plane_tiles(stand: StandIn) -> list[tuple[float, float, float, float]]:
+    """The square tiles (u0, v0, u1, v1) of a plane stand-in, in its own (u, v) frame.
+
+    The centre is 2 x 2 tiles of side `tile_size`; ring k (between half-widths
+    R(k-1) and R(k)) is a 4 x 4 grid of side R(k-1) minus its middle 2 x 2.
+    """
+    levels = ring_levels(stand.tile_size, stand.half_size)
+    out = [(u0, v0, u1, v1) for u0, u1 in ((-levels[0], 0.0), (0.0, levels[0]))
+           for v0, v1 in ((-levels[0], 0.0), (0.0, levels[0]))]  # fmt: skip
+    for inner, outer in zip(levels, levels[1:], strict=False):
+        lines = [-outer, -inner, 0.0, inner, outer]
+        for i in range(4):
+            for j in range(4):
+                if i in (1, 2) and j in (1, 2):
+                    continue
+                out.append((lines[i], lines[j], lines[i + 1], lines[j + 1]))
+    return out
+
+
+def plane_mesh(stand: StandIn, plane: Plane) -> tuple[np.ndarray, np.ndarray]:
+    """The plane stand-in as float32 (N, 3) vertices and uint32 (M, 3) faces.
+
+    Watertight: tiles share vertex indices, and a tile edge that meets two
+    smaller tiles also carries their shared corner (no T-junctions). Faces are
+    counter-clockwise about the plane's normal, so the face normal is the
+    plane's. A tile is two triangles, or, where one edge carries such a corner,
+    a fan of three from it; no vertex is added inside a tile.
+    """
+    n, _ = _unit_plane(plane)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    t1 = np.cross(helper, n)
+    t1 /= np.linalg.norm(t1)
+    t2 = np.cross(n, t1)
+    tiles = plane_tiles(stand)
+    index: dict[tuple[float, float], int] = {}
+    for u0, v0, u1, v1 in tiles:
+        for key in ((u0, v0), (u1, v0), (u1, v1), (u0, v1)):
+            index.setdefault(key, len(index))
+    corners = set(index)
+    faces = []
+    for u0, v0, u1, v1 in tiles:
+        ring = [(u0, v0), (u1, v0), (u1, v1), (u0, v1)]
+        boundary = []
+        for a, b in zip(ring, ring[1:] + ring[:1], strict=True):
+            boundary.append(a)
+            middle = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+            if middle in corners:
+                boundary.append(middle)
+        extra = len(boundary) - 4
+        if extra == 1:  # fan from the one corner of the smaller neighbours: no new vertex
+            start = next(i for i, key in enumerate(boundary) if key not in ring)
+            boundary = boundary[start:] + boundary[:start]
+            apex, rest = boundary[0], boundary[1:]
+        elif extra == 0:
+            apex, rest = ring[0], ring[1:]
+        else:  # not made by plane_tiles (neighbours differ by at most one halving)
+            apex = ((u0 + u1) / 2, (v0 + v1) / 2)
+            index.setdefault(apex, len(index))
+            rest = boundary + boundary[:1]
+        for a, b in zip(rest, rest[1:], strict=False):
+            faces.append((index[apex], index[a], index[b]))
+    uv = np.array(list(index), dtype=float)
+    centre = np.asarray(stand.centre, dtype=float)
+    vertices = centre + uv[:, :1] * t1 + uv[:, 1:] * t2
+    return vertices.astype(np.float32), np.array(faces, dtype=np.uint32)
 
 
 def cylinder_stand_in(scene: Scene, index: int, cyl: InfiniteCylinder) -> StandIn:
@@ -169,8 +294,8 @@ def stand_ins(scene: Scene) -> list[StandIn]:
 
     Examples
     --------
-    >>> [s.half_size for s in stand_ins(scene)]  # doctest: +SKIP
-    [3260.1]
+    >>> [(s.shape, s.half_size, s.tile_size, s.tiles) for s in stand_ins(scene)]  # doctest: +SKIP
+    [('mesh', 4096.0, 1.0, 148)]
     """
     out = []
     for index, obj in enumerate(scene.objects):
@@ -192,7 +317,7 @@ def farthest_distance(scene: Scene) -> float:
     points = np.concatenate([viewpoints(scene), _lights(scene)])
     far = float(np.max(np.linalg.norm(points - camera, axis=1)))
     for s in stand_ins(scene):
-        # A rectangle's corner lies sqrt(2) half-sizes from its centre; a
+        # A plane mesh's corner lies sqrt(2) half-sizes from its centre; a
         # cylinder's end cap rim lies a half-size along plus a radius across.
         reach = math.sqrt(2.0) * s.half_size + float(np.linalg.norm(np.asarray(s.centre) - camera))
         obj = scene.objects[s.object_index]

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import mitsuba as mi
 import numpy as np
+import pytest
 from conftest import make_scene
 
 from reference.export_xml import export_xml
@@ -80,3 +81,18 @@ def test_round_trip_with_reflection_uses_the_whitted_plugin(tmp_path, variant):
     image = _load_and_render(path)
     np.testing.assert_allclose(image, mine.image, atol=ROUND_TRIP_ATOL)
     assert mine.reflected.any()
+
+
+def test_default_load_merges_meshes_and_the_integrator_says_so(tmp_path, variant):
+    """Mitsuba's default load merges meshes sharing a BSDF into one shape with an
+    empty id; whitted_ref refuses it and names the fix (optimize=False)."""
+    mats = dict(MATERIALS, mirror=Material("mirror", (0.2, 0.2, 0.2), reflectivity=0.5))
+    triangle = Triangle(((-1.0, 0.5, -1.5), (0.0, 1.3, -1.5), (1.0, 0.5, -1.5)), "mirror")
+    objects = [Plane((0.0, 1.0, 0.0), 1.0, "mirror"), triangle]
+    path = export_xml(make_scene(objects, LIGHT, mats, spp=1), tmp_path / "scene.xml")
+    register()
+    merged = mi.load_file(str(path))
+    assert "" in [s.id() for s in merged.shapes()]
+    with pytest.raises(ValueError, match="optimize=False"):
+        merged.integrator()._prepare(merged)  # what mi.render(merged) runs first
+    assert "" not in [s.id() for s in mi.load_file(str(path), optimize=False).shapes()]

@@ -11,7 +11,7 @@ import pytest
 from conftest import centre, make_scene, project
 from scipy.ndimage import binary_erosion
 
-from reference.convert import load_scene_dict, scene_to_dict
+from reference.convert import load_scene_dict, scene_to_dict, shape_kinds
 from reference.render import render_reference
 from tracer.scene import (
     KIND_CODE,
@@ -293,10 +293,10 @@ def test_one_integrator_over_two_scenes_uses_each_scenes_own_tables(variant):
     # Same identity, new content (what a freed and reallocated scene looks like).
     handle = _SameIdentity(left)
     (emitter,), _, _ = shared._prepare(handle)
-    assert emitter.get_position()[0] == -3.0  # noqa: PLR2004
+    assert emitter.bbox().min[0] == -3.0
     handle.scene = right
     (emitter,), _, _ = shared._prepare(handle)
-    assert emitter.get_position()[0] == 3.0  # noqa: PLR2004
+    assert emitter.bbox().min[0] == 3.0
 
     # And in sequence through mi.render: each image is its own scene's.
     images = [np.array(mi.render(s, integrator=shared))[..., :3] for s in (left, right)]
@@ -308,8 +308,8 @@ def test_one_integrator_over_two_scenes_uses_each_scenes_own_tables(variant):
 
 
 def test_meshes_sharing_a_material_keep_their_kinds(variant):
-    """Two planes and a triangle of one material: Mitsuba's default load merges them
-    into one shape with an empty id; render_reference loads without merging."""
+    """Two planes and a triangle of one material (as in scenes/interreflection.toml):
+    each stays its own shape with its own id and kind."""
     floor = {"floor": Material("floor", (0.6, 0.6, 0.6))}
     objects = [
         Plane((0.0, 1.0, 0.0), 1.0, "floor"),  # y = -1
@@ -323,6 +323,5 @@ def test_meshes_sharing_a_material_keep_their_kinds(variant):
         row, col = project(scene, point)
         assert ref.kinds[row, col] == 1 << KIND_CODE[kind], kind
     assert ref.image.max() > 0.0
-    merged = mi.load_dict(scene_to_dict(scene, 1))
-    with pytest.raises(ValueError, match="optimize=False"):
-        mi.render(merged)
+    loaded = load_scene_dict(scene_to_dict(scene, 1))
+    assert sorted(s.id() for s in loaded.shapes()) == sorted(shape_kinds(scene))
