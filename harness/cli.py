@@ -33,6 +33,9 @@ def _add_render(sub) -> None:
     p.add_argument(
         "--allow-outside", action="store_true", help="let mesh paths leave the scene's folder"
     )
+    p.add_argument("--adaptive", action="store_true", help="full spp only at edges (tracer)")
+    p.add_argument("--numerics", default="robust", help="robust (default) or a textbook mode")
+    p.add_argument("--explain", action="store_true", help="say what the renderer chose, and why")
 
 
 def _add_validate(sub) -> None:
@@ -70,6 +73,14 @@ def _add_conform(sub) -> None:
     )
 
 
+def _add_bench(sub) -> None:
+    p = sub.add_parser("bench", help="speed against error, the tracer beside Mitsuba")
+    p.add_argument("scenes", nargs="*", help="scene files (default: scenes/bench/)")
+    p.add_argument("--spp", type=int, nargs="+", help="spp list (default 1 4 16 64 256)")
+    p.add_argument("--json", help="write the results JSON to this file")
+    p.add_argument("--report", help="report folder: bench.json there is shown by conform --report")
+
+
 def _add_export(sub) -> None:
     p = sub.add_parser("export", help="write the scene as a Mitsuba XML file")
     p.add_argument("scene")
@@ -86,6 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_compare(sub)
     _add_conform(sub)
     _add_export(sub)
+    _add_bench(sub)
     return parser
 
 
@@ -102,6 +114,9 @@ def _dispatch(args: argparse.Namespace) -> int:
             args.threads,
             args.variant,
             args.allow_outside,
+            adaptive=args.adaptive,
+            numerics=args.numerics,
+            explain=args.explain,
         )
         return EXIT_OK
     if args.command == "validate":
@@ -132,6 +147,12 @@ def _dispatch(args: argparse.Namespace) -> int:
             allow_outside=args.allow_outside,
         )
         return EXIT_OK if suite.passed else EXIT_GATE_FAILED
+    if args.command == "bench":
+        from .bench import SPPS
+        from .commands.bench import run_bench
+
+        run_bench(args.scenes, args.spp or SPPS, args.json, args.report)
+        return EXIT_OK
     if args.command == "export":
         from .commands.export import export
 

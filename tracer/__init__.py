@@ -14,6 +14,7 @@ from .image_io import read_image, write_image
 from .intersect import Hits, bounce_query, intersect, shadow_query
 from .loader import FEATURES, load_scene, parse_scene
 from .numerics import NUMERICS
+from .plan import Plan, explain, make_plan
 from .render import RenderResult, render
 from .scene import KIND_CODE, PRIMITIVE_KINDS, Scene
 
@@ -26,12 +27,15 @@ __all__ = [
     "NUMERICS",
     "PRIMITIVE_KINDS",
     "Hits",
+    "Plan",
     "RenderResult",
     "Scene",
     "SceneError",
     "bounce_query",
+    "explain",
     "intersect",
     "load_scene",
+    "make_plan",
     "parse_scene",
     "read_image",
     "render",

@@ -9,6 +9,7 @@ import numpy as np
 from . import _core
 from .faults import core_faults
 from .numerics import numerics_flags
+from .plan import make_plan
 from .scene import (
     KIND_CODE,
     FiniteCylinder,
@@ -38,12 +39,14 @@ def build_core_scene(
     faults: Iterable[str] = (),
     numerics: str = "robust",
     adaptive: bool = False,
+    specialise: bool = True,
 ) -> _core.Scene:
     """The core's copy of `scene`, rendered at `spp` (default: the scene's) with `seed`.
 
     `numerics` (see `tracer.numerics.NUMERICS`) picks the robust algorithms or one
     of the textbook ones the hard-case suite compares them with; `adaptive` takes
-    the full spp only where a pilot pass finds pixels that differ (render.h).
+    the full spp only where a pilot pass finds pixels that differ (render.h);
+    `specialise` lets `tracer.plan` drop work the scene cannot need.
     """
     tutorial, offset = numerics_flags(numerics)
     mat_index = {name: i for i, name in enumerate(scene.materials)}
@@ -113,9 +116,10 @@ def build_core_scene(
                     settings.falloff == "inverse-square",
                     seed,
                     adaptive,
+                    make_plan(scene, specialise).shadow_rays,
                 ]
             ],
-            8,
+            9,
         ),
         core_faults(faults),
     )

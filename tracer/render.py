@@ -32,6 +32,7 @@ class RenderResult:
     shadowed : uint32 (H, W), bit i where light i was occluded at any sample's first hit.
     reflected : bool (H, W), where any sample took a reflected ray.
     samples : int32 (H, W), samples traced per pixel (spp, or fewer where adaptive).
+    rays : total rays traced (camera, shadow and reflected).
     """
 
     image: np.ndarray
@@ -40,6 +41,7 @@ class RenderResult:
     shadowed: np.ndarray
     reflected: np.ndarray
     samples: np.ndarray
+    rays: int
     spp: int
     seed: int
     seconds: float
@@ -72,6 +74,7 @@ def render(
     progress: Callable[[float], None] | None = None,
     numerics: str = "robust",
     adaptive: bool = False,
+    specialise: bool = True,
 ) -> RenderResult:
     """Render `scene` with the tracer.
 
@@ -85,6 +88,7 @@ def render(
     numerics : "robust" (default) or a textbook mode of `tracer.numerics`, for comparisons.
     adaptive : trace a 2 x 2 pilot per pixel and the full spp only where the pilot
         finds an edge (its samples or neighbours saw different surfaces or shadows).
+    specialise : drop work the scene cannot need (`tracer.plan`); off only to measure it.
 
     A KeyboardInterrupt stops the workers within one tile and is re-raised.
 
@@ -97,7 +101,13 @@ def render(
     spp = _check_arguments(scene, spp, seed, threads)
     faults = tuple(faults)
     core = build_core_scene(
-        scene, spp=spp, seed=seed, faults=faults, numerics=numerics, adaptive=adaptive
+        scene,
+        spp=spp,
+        seed=seed,
+        faults=faults,
+        numerics=numerics,
+        adaptive=adaptive,
+        specialise=specialise,
     )
     job = _core.RenderJob(core, threads or 0)
     start = time.perf_counter()
@@ -113,7 +123,7 @@ def render(
     seconds = time.perf_counter() - start
     if progress:
         progress(1.0)
-    image, obj, kinds, shadowed, reflected, samples = job.outputs()
+    image, obj, kinds, shadowed, reflected, samples, rays = job.outputs()
     return RenderResult(
         image,
         obj,
@@ -121,6 +131,7 @@ def render(
         shadowed,
         reflected.astype(bool),
         samples,
+        int(rays.sum()),
         spp,
         seed,
         seconds,

@@ -22,6 +22,9 @@ def render_scene(
     threads: int | None = None,
     variant: str | None = None,
     allow_outside: bool = False,
+    adaptive: bool = False,
+    numerics: str = "robust",
+    explain: bool = False,
 ) -> Path:
     """Render `scene_path` into `output` (.png, .exr or .npy); returns the output path.
 
@@ -34,16 +37,29 @@ def render_scene(
     if renderer not in RENDERERS:
         raise UsageError(f"--renderer: expected one of {', '.join(RENDERERS)}, got '{renderer}'")
     scene = tracer.load_scene(scene_path, allow_outside=allow_outside)
+    if numerics not in tracer.NUMERICS:
+        raise UsageError(f"--numerics: expected one of {', '.join(tracer.NUMERICS)}")
     cam = scene.camera
     print(f"rendering {scene_path} ({cam.width}x{cam.height}, {renderer})", flush=True)
+    if explain and renderer == "tracer":
+        for line in tracer.explain(tracer.make_plan(scene), adaptive, numerics, threads):
+            print(f"  {line}")
     if renderer == "tracer":
         try:
             result = tracer.render(
-                scene, spp=spp, seed=seed, threads=threads, progress=Progress("render")
+                scene,
+                spp=spp,
+                seed=seed,
+                threads=threads,
+                progress=Progress("render"),
+                adaptive=adaptive,
+                numerics=numerics,
             )
         except ValueError as err:
             raise UsageError(str(err)) from None
         image, seconds = result.image, result.seconds
+        if explain:
+            print(f"  traced {result.mean_spp:.1f} samples per pixel, {result.rays} rays in all")
     else:
         from reference import render_reference
 

@@ -105,13 +105,14 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
     require_columns(camera, 12, "camera");
     s.camera = Camera::look_at(vec_at(camera, 0, 0), vec_at(camera, 0, 3), vec_at(camera, 0, 6),
                                camera(0, 9), int(camera(0, 10)), int(camera(0, 11)));
-    require_columns(settings, 8, "settings");
+    require_columns(settings, 9, "settings");
     s.settings.spp = int(settings(0, 0));
     s.settings.max_depth = int(settings(0, 1));
     s.settings.background = vec_at(settings, 0, 2);
     s.settings.inverse_square = settings(0, 5) != 0.0;
     s.settings.seed = uint64_t(settings(0, 6));
     s.settings.adaptive = settings(0, 7) != 0.0;
+    s.settings.shadow_rays = settings(0, 8) != 0.0;
     s.faults = faults;
     s.faults.light_scale = 1.0;  // already applied to the lights above
     return s;
@@ -221,6 +222,7 @@ NB_MODULE(_core, m) {
             size_t h = job.scene().camera.height, w = job.scene().camera.width;
             return nb::make_tuple(to_numpy(o.image, {h, w, 3}), to_numpy(o.object, {h, w}),
                                   to_numpy(o.kinds, {h, w}), to_numpy(o.shadowed, {h, w}),
-                                  to_numpy(o.reflected, {h, w}), to_numpy(o.samples, {h, w}));
+                                  to_numpy(o.reflected, {h, w}), to_numpy(o.samples, {h, w}),
+                                  to_numpy(o.rays, {h, w}));
         });
 }

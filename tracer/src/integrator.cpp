@@ -12,7 +12,7 @@ namespace {
 // Direct light at a front-side hit p with shading normal n, from every light whose
 // open segment to p is unoccluded. Sets bit i of `shadowed` for an occluded light i.
 Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Material &m,
-                  uint32_t &shadowed) {
+                  uint32_t &shadowed, uint32_t &rays) {
     Vec3 sum;
     const Faults &f = scene.faults;
     for (int i = 0; i < int(scene.lights.size()); ++i) {
@@ -21,11 +21,15 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
         double r2 = dot(to_light, to_light);
         double cos_theta = dot(n, to_light) / std::sqrt(r2);
         if (!(cos_theta > 0.0)) continue;  // facing away: no light, no shadow ray
-        // Step 1: the shadow segment from just off the surface to just before the light.
-        Spawned shadow = spawn_segment(scene, hit, p, n, light.position);
-        if (scene.occluded(shadow.ray, shadow.range, shadow.skip)) {
-            shadowed |= 1u << i;
-            continue;
+        // Step 1: the shadow segment from just off the surface to just before the
+        // light, unless the scene holds nothing that could block it.
+        if (scene.settings.shadow_rays) {
+            Spawned shadow = spawn_segment(scene, hit, p, n, light.position);
+            ++rays;
+            if (scene.occluded(shadow.ray, shadow.range, shadow.skip)) {
+                shadowed |= 1u << i;
+                continue;
+            }
         }
         // Step 2: Lambert's cosine, with the radiometric 1 / (pi r^2) unless falloff = none.
         double falloff = 1.0;
@@ -47,6 +51,7 @@ PathRecord trace_path(const Scene &scene, Ray ray) {
         double t;
         PrimRef hit;
         ray = next.ray;
+        ++rec.rays;
         if (!scene.intersect(ray, next.range, t, hit, next.skip)) {
             rec.radiance += throughput * scene.settings.background;
             rec.signature = mix64(rec.signature ^ 0x5bd1e995u);  // the miss, as a last event
@@ -69,7 +74,7 @@ PathRecord trace_path(const Scene &scene, Ray ray) {
         }
         // Step 3: direct light from every point light.
         uint32_t shadowed = 0;
-        rec.radiance += throughput * direct_light(scene, hit, p, n, m, shadowed);
+        rec.radiance += throughput * direct_light(scene, hit, p, n, m, shadowed, rec.rays);
         rec.signature = mix64(rec.signature ^ shadowed);
         if (depth == 0) rec.shadowed = shadowed;
         // Step 4: one mirror ray, unless the path has hit max_depth surfaces.

@@ -19,6 +19,7 @@ struct PathRecord {
     // each light's visibility there. Two samples with equal signatures saw the same
     // primitives and shadows, so the radiance between them varies smoothly.
     uint64_t signature = 0;
+    uint32_t rays = 0;  // rays traced: the camera ray, shadow rays, reflected rays
 };
 
 PathRecord trace_path(const Scene &scene, Ray ray);

@@ -29,6 +29,7 @@ RenderJob::RenderJob(Scene scene, int threads) : scene_(std::move(scene)) {
     out_.shadowed.assign(pixels, 0);
     out_.reflected.assign(pixels, 0);
     out_.samples.assign(pixels, 0);
+    out_.rays.assign(pixels, 0);
 }
 
 RenderJob::~RenderJob() {
@@ -118,6 +119,7 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t st
         double fx = x + ((s % strata) + u) / strata + shift, fy = y + ((s / strata) + v) / strata;
         PathRecord rec = trace_path(scene_, scene_.camera.generate(fx, fy));
         sum.radiance += rec.radiance;
+        sum.rays += rec.rays;
         if (rec.first.kind >= 0) sum.kinds |= uint8_t(1u << rec.first.kind);
         if (s == central) sum.object = rec.first_object;
         sum.shadowed |= rec.shadowed;
@@ -147,6 +149,7 @@ void RenderJob::store(int x, int y, const PixelSum &sum, int samples) {
     out_.shadowed[p] |= sum.shadowed;
     out_.reflected[p] |= sum.reflected;
     out_.samples[p] += samples;
+    out_.rays[p] += sum.rays;
 }
 
 bool RenderJob::needs_refinement(int x, int y) const {

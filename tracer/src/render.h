@@ -31,6 +31,7 @@ struct RenderOutput {
     std::vector<uint32_t> shadowed;  // H x W, bit per light occluded at any sample's first hit
     std::vector<uint8_t> reflected;  // H x W, 1 if any sample took a reflected ray
     std::vector<int32_t> samples;    // H x W, samples traced for the pixel
+    std::vector<int64_t> rays;       // H x W, rays traced for the pixel
 };
 
 // A render running on worker threads. start() returns at once; wait() blocks for
@@ -68,6 +69,7 @@ class RenderJob {
         int object = -1;
         bool uniform = true;  // every sample had the same signature
         uint64_t signature = 0;
+        int64_t rays = 0;
         Vec3 lo{kInfinity, kInfinity, kInfinity}, hi{-kInfinity, -kInfinity, -kInfinity};
     };
 

@@ -38,7 +38,8 @@ struct Settings {
     Vec3 background;
     bool inverse_square = true;
     uint64_t seed = 0;
-    bool adaptive = false;  // spp only where a pilot pass finds pixels that differ
+    bool adaptive = false;    // spp only where a pilot pass finds pixels that differ
+    bool shadow_rays = true;  // false only where no surface can occlude a light (plan.py)
 };
 
 // Which primitive a hit is on: its kind, its index within that kind's array and,

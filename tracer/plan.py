@@ -1,0 +1,76 @@
+"""What the renderer needs for a scene, and why: the specialisations it makes.
+
+Model only what a scene needs: a scene whose only object is convex (or a lone
+plane or triangle) with a one-sided material cannot shadow itself, so no
+shadow rays are traced; a scene without reflective materials traces no
+reflected rays; triangles go into a BVH, analytic primitives are tested in a
+flat loop by kind. `tracer render --explain` prints the plan.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .scene import FiniteCylinder, InfiniteCylinder, Mesh, Plane, Scene, Sphere, Triangle
+
+# A lone object of these kinds cannot occlude a light from a point of its own
+# front side: each is convex, or flat, or (an open finite cylinder) a subset of
+# a convex surface whose inside is a one-sided back face.
+_SELF_UNSHADOWED = (Sphere, Plane, InfiniteCylinder, FiniteCylinder, Triangle)
+
+
+@dataclass(frozen=True)
+class Plan:
+    shadow_rays: bool
+    shadow_reason: str
+    reflection: bool
+    reflection_reason: str
+    analytic: int
+    triangles: int
+    precision: str = "double"
+
+
+def make_plan(scene: Scene, specialise: bool = True) -> Plan:
+    """The plan for `scene`; `specialise=False` turns every specialisation off (for the bench)."""
+    objects = scene.objects
+    lone = objects[0] if len(objects) == 1 else None
+    if not specialise:
+        shadow, why = True, "specialisations off"
+    elif lone is not None and isinstance(lone, _SELF_UNSHADOWED):
+        if scene.material_of(lone).two_sided:
+            shadow, why = True, "the only object is two-sided: its back can shadow its front"
+        else:
+            shadow, why = False, f"the only object, a {lone.kind}, cannot shadow itself"
+    else:
+        shadow, why = True, f"{len(objects)} objects can occlude each other"
+    reflective = [m for m in {o.material for o in objects} if scene.materials[m].reflectivity > 0]
+    depth = scene.render.max_depth
+    reflection = bool(reflective) and depth > 1
+    if reflection:
+        reason = f"materials {', '.join(sorted(reflective))} reflect, up to {depth} surfaces"
+    else:
+        reason = "no material reflects" if not reflective else "max_depth is 1"
+    triangles = sum(
+        len(o.faces) if isinstance(o, Mesh) else 1
+        for o in objects
+        if isinstance(o, Mesh | Triangle)
+    )
+    analytic = sum(not isinstance(o, Mesh | Triangle) for o in objects)
+    return Plan(shadow, why, reflection, reason, analytic, triangles)
+
+
+def explain(plan: Plan, adaptive: bool, numerics: str, threads: int | None) -> list[str]:
+    """The plan as lines a person reads."""
+    return [
+        f"precision: {plan.precision} throughout (numerics '{numerics}')",
+        f"analytic primitives: {plan.analytic}, tested in a flat loop by kind (no BVH)",
+        f"triangles: {plan.triangles}"
+        + (", in a binned-SAH BVH, watertight test" if plan.triangles else ""),
+        ("shadow rays: traced, " if plan.shadow_rays else "shadow rays: none, ")
+        + plan.shadow_reason,
+        ("reflected rays: traced, " if plan.reflection else "reflected rays: none, ")
+        + plan.reflection_reason,
+        "sampling: "
+        + ("adaptive (2x2 pilot, full spp at edges)" if adaptive else "stratified n x n"),
+        f"threads: {threads or 'all cores'}; the image does not depend on them",
+    ]
