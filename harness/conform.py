@@ -24,9 +24,11 @@ from .gates import Limits, limits_for
 from .metrics import CLIP_WARNING_FRACTION, ComparisonMaps, Metrics, compare_images
 
 # Mitsuba's samples per pixel in the suite. Anti-aliased edges are the only
-# noisy pixels of a Whitted image; at 256 spp the reference's edge noise is
-# half that of the tracer's default 64, so the comparison measures the tracer.
-REFERENCE_SPP = 256
+# noisy pixels of a Whitted image; at 1024 spp the reference's edge noise is
+# half that of the tracer at the suite scenes' 256, so the comparison measures
+# the tracer. (At 64 against 256 spp, Mitsuba fails the per-feature gates
+# against itself on small masks: noise, not divergence.)
+REFERENCE_SPP = 1024
 # The suite's seed for the tracer; the reference uses its own fixed seed.
 SUITE_SEED = 0
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from tracer.atomic import write_bytes_atomic
 
-MESH_DIR = Path(__file__).resolve().parents[1] / "scenes" / "meshes"
+SCENES_DIR = Path(__file__).resolve().parents[1] / "scenes"
 
 
 def icosphere(subdivisions: int, radius: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
@@ -151,17 +151,22 @@ def write_mesh(path: Path, vertices: np.ndarray, faces: np.ndarray) -> Path:
     return write_bytes_atomic(path, data)
 
 
-# The committed small meshes: name -> how to make it.
+def _moved(mesh: tuple[np.ndarray, np.ndarray], offset) -> tuple[np.ndarray, np.ndarray]:
+    return mesh[0] + np.asarray(offset, float), mesh[1]
+
+
+# The committed small meshes, relative to scenes/: path -> how to make it.
 SCENE_MESHES = {
-    "icosphere2.ply": lambda: icosphere(2),
-    "torus.obj": lambda: torus(1.0, 0.35, 24, 12),
-    "terrain.ply": lambda: height_field(16, 6.0, 0.25, seed=3),
-    "mixed-winding.obj": lambda: mixed_winding(6, 2.4),
+    "meshes/icosphere2.ply": lambda: icosphere(2),
+    "meshes/torus.obj": lambda: torus(1.0, 0.35, 24, 12),
+    "meshes/terrain.ply": lambda: height_field(16, 6.0, 0.25, seed=3),
+    "meshes/mixed-winding.obj": lambda: mixed_winding(6, 2.4),
+    "bench/meshes/icosphere3.ply": lambda: _moved(icosphere(3, 0.8), (-1.3, 0.8, 0.0)),
 }
 
 
-def write_scene_meshes(folder: Path = MESH_DIR) -> list[Path]:
-    return [write_mesh(folder / name, *make()) for name, make in SCENE_MESHES.items()]
+def write_scene_meshes(scenes: Path = SCENES_DIR) -> list[Path]:
+    return [write_mesh(scenes / name, *make()) for name, make in SCENE_MESHES.items()]
 
 
 if __name__ == "__main__":

@@ -32,6 +32,7 @@ from .colormap import (
 )
 from .conform import SceneResult, SuiteResult
 from .report_data import MatrixCell, MetricRow, Report, ScenePage
+from .results import read_json
 
 TEMPLATES = Path(__file__).parent / "templates"
 TONE_MAPPING = (
@@ -150,7 +151,11 @@ def _matrix(scenes: list[SceneResult]) -> dict[str, dict[str, MatrixCell]]:
 
 
 def build_report(
-    suite: SuiteResult, record: dict, images_dir: Path, failures_only: bool = False
+    suite: SuiteResult,
+    record: dict,
+    images_dir: Path,
+    failures_only: bool = False,
+    bench: dict | None = None,
 ) -> Report:
     """The report's data, writing each scene's images into `images_dir`."""
     shown = [s for s in suite.scenes if not (failures_only and s.passed)]
@@ -172,8 +177,16 @@ def build_report(
         colour_bar=f"data:image/png;base64,{bar}",
         delta_e_scale_max=DELTA_E_SCALE_MAX,
         ssim_scale_min=SSIM_SCALE_MIN,
-        bench=record.get("bench_plots", []),
+        bench=_bench_plots(bench),
     )
+
+
+def _bench_plots(bench: dict | None) -> list[dict]:
+    if not bench:
+        return []
+    from .commands.bench import bench_plots
+
+    return bench_plots(bench)
 
 
 def render_html(report: Report) -> str:
@@ -196,13 +209,25 @@ def render_html(report: Report) -> str:
 def write_report(
     suite: SuiteResult, record: dict, out_dir: Path, failures_only: bool = False
 ) -> Path:
-    """Write the report folder `out_dir` whole; returns the path of its index.html."""
+    """Write the report folder `out_dir` whole; returns the path of its index.html.
+
+    A bench.json that `tracer bench --report` left in the folder is kept, and its
+    time-against-error plots are shown.
+    """
     out_dir = Path(out_dir)
+    bench = None
+    if (out_dir / "bench.json").is_file():
+        try:
+            bench = read_json(out_dir / "bench.json")
+        except ValueError:
+            bench = None  # another schema or version: left out, not fatal
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
     try:
         (tmp / "images").mkdir()
-        report = build_report(suite, record, tmp / "images", failures_only)
+        report = build_report(suite, record, tmp / "images", failures_only, bench)
+        if bench is not None:
+            shutil.copy2(out_dir / "bench.json", tmp / "bench.json")
         (tmp / "index.html").write_text(render_html(report), encoding="utf-8")
         (tmp / "results.json").write_text(json.dumps(record, indent=1, allow_nan=False))
         old = None

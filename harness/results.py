@@ -69,14 +69,14 @@ def environment(mitsuba_version: str | None = None, variant: str | None = None) 
     }
 
 
-def _finite(x: Any) -> Any:
+def finite_json(x: Any) -> Any:
     """JSON has no NaN: empty-mask statistics become null."""
     if isinstance(x, float) and not math.isfinite(x):
         return None
     if isinstance(x, dict):
-        return {k: _finite(v) for k, v in x.items()}
+        return {k: finite_json(v) for k, v in x.items()}
     if isinstance(x, list | tuple):
-        return [_finite(v) for v in x]
+        return [finite_json(v) for v in x]
     return x
 
 
@@ -114,7 +114,7 @@ def conform_record(suite: SuiteResult) -> dict[str, Any]:
     env = environment(
         first.mitsuba_version if first else None, first.reference_variant if first else None
     )
-    return _finite(
+    return finite_json(
         {
             "schema": SCHEMA,
             "schema_version": SCHEMA_VERSION,

@@ -12,7 +12,7 @@ from tracer.mesh_io import MeshError, read_mesh
 
 from .conftest import scene_text
 
-MESHES = Path(__file__).parents[2] / "scenes" / "meshes"
+SCENES = Path(__file__).parents[2] / "scenes"
 
 QUAD_OBJ = """# a unit quad as one polygon, then a triangle by negative indices
 v 0 0 0
@@ -118,7 +118,8 @@ def test_ply_face_count_is_refused_from_the_header(tmp_path, monkeypatch):
 def test_committed_meshes_are_what_the_generator_makes(tmp_path):
     written = meshgen.write_scene_meshes(tmp_path)
     for path in written:
-        assert path.read_bytes() == (MESHES / path.name).read_bytes(), path.name
+        name = path.relative_to(tmp_path)
+        assert path.read_bytes() == (SCENES / name).read_bytes(), name
 
 
 def test_icosphere_is_closed_and_wound_outward():

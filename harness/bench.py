@@ -1,0 +1,293 @@
+"""Speed against error: the tracer beside Mitsuba on the benchmark scenes.
+
+For each scene: a converged Mitsuba reference (cached); then the tracer at each
+spp (plain and adaptive) and Mitsuba at the same spp with its independent,
+stratified and multijitter samplers (and its stock `path` integrator where the
+scene has no reflection). Every run is timed warm (median of `REPEATS` after a
+warm-up; Mitsuba's JIT compilation, paid in the warm-up, is reported apart) and
+compared with the reference (Delta E mean / p99, SSIM). From the curves: the
+throughput at equal spp, and the speed-up at equal error, where the time each
+configuration needs to reach a target Delta E is interpolated on its log-log
+curve.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+import tracer
+
+from .metrics import compare_images
+
+BENCH_SCENES = Path(__file__).resolve().parents[1] / "scenes" / "bench"
+# The converged reference: Mitsuba's stratified sampler at this spp (DESIGN: 4096 or more).
+REFERENCE_SPP = 4096
+SPPS = (1, 4, 16, 64, 256)
+MITSUBA_SAMPLERS = ("independent", "stratified", "multijitter")
+# Timed runs after the warm-up; the median is reported.
+REPEATS = 3
+# Target errors of the equal-error speed-up: near-converged, and the default gate.
+TARGET_ERRORS = (0.005, 0.05)
+# spp of the whole-process and thread-scaling runs.
+PROCESS_SPP = 16
+
+
+@dataclass(frozen=True)
+class Run:
+    """One configuration at one spp: times and errors against the converged reference."""
+
+    renderer: str  # "tracer", "tracer-adaptive", "mitsuba-<sampler>", "mitsuba-path"
+    spp: int
+    mean_spp: float
+    seconds: float  # warm: the median of REPEATS
+    seconds_all: tuple[float, ...]
+    compile_seconds: float | None  # Mitsuba's JIT compilation, in the warm-up
+    delta_e_mean: float
+    delta_e_p99: float
+    ssim: float
+    rays: int | None  # traced rays, where the renderer counts them
+
+    @property
+    def msamples_per_second(self) -> float:
+        return self.mean_spp * self.pixels / self.seconds / 1e6 if self.seconds else math.nan
+
+    pixels: int = 0
+
+
+@dataclass
+class SceneBench:
+    path: str
+    title: str
+    width: int
+    height: int
+    has_reflection: bool
+    runs: list[Run] = field(default_factory=list)
+    process_seconds: dict[str, float] = field(default_factory=dict)
+    thread_seconds: dict[str, float] = field(default_factory=dict)
+    reference_seconds: float = 0.0
+
+
+def _timed(render: Callable[[], object], repeats: int = REPEATS) -> tuple[object, list[float]]:
+    """Warm up once, then time `repeats` calls; returns the last result and the times."""
+    result = render()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = render()
+        times.append(time.perf_counter() - start)
+    return result, times
+
+
+def _errors(image: np.ndarray, reference: np.ndarray) -> tuple[float, float, float]:
+    m = compare_images(image, reference).metrics()
+    return m.delta_e_mean, m.delta_e_p99, m.ssim
+
+
+def tracer_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int]) -> list[Run]:
+    runs = []
+    pixels = scene.camera.width * scene.camera.height
+    for adaptive in (False, True):
+        for spp in spps:
+            result, times = _timed(
+                lambda spp=spp, a=adaptive: tracer.render(scene, spp=spp, adaptive=a)
+            )
+            de, p99, ssim = _errors(result.image, reference)
+            runs.append(
+                Run(
+                    "tracer-adaptive" if adaptive else "tracer",
+                    spp,
+                    result.mean_spp,
+                    statistics.median(times),
+                    tuple(times),
+                    None,
+                    de,
+                    p99,
+                    ssim,
+                    result.rays,
+                    pixels,
+                )
+            )
+    return runs
+
+
+def mitsuba_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int]) -> list[Run]:
+    from reference import render_reference
+
+    runs = []
+    pixels = scene.camera.width * scene.camera.height
+    for sampler in MITSUBA_SAMPLERS:
+        for spp in spps:
+            if sampler != "independent" and math.isqrt(spp) ** 2 != spp:
+                continue
+            warm = render_reference(scene, spp=spp, seed=1, sampler=sampler)
+            result, times = _timed(
+                lambda spp=spp, s=sampler: render_reference(scene, spp=spp, seed=1, sampler=s)
+            )
+            de, p99, ssim = _errors(result.image, reference)
+            runs.append(
+                Run(
+                    f"mitsuba-{sampler}",
+                    spp,
+                    spp,
+                    statistics.median(times),
+                    tuple(times),
+                    warm.compile_seconds,
+                    de,
+                    p99,
+                    ssim,
+                    None,
+                    pixels,
+                )
+            )
+    if not scene.has_reflection and scene.render.falloff == "inverse-square":
+        runs += _path_runs(scene, reference, spps, pixels)
+    return runs
+
+
+def _path_runs(scene, reference, spps, pixels) -> list[Run]:
+    """Mitsuba's stock `path` integrator at max_depth 2: the same image, natively."""
+    import mitsuba as mi
+
+    from reference.convert import scene_to_dict
+
+    runs = []
+    for spp in spps:
+        mi_scene = mi.load_dict(
+            scene_to_dict(scene, spp, 1, "stratified", integrator={"type": "path", "max_depth": 2})
+        )
+
+        def render(mi_scene=mi_scene, spp=spp):
+            image = np.asarray(mi.render(mi_scene, spp=spp, seed=1), dtype=np.float32)
+            return image[..., :3]
+
+        image, times = _timed(render)
+        de, p99, ssim = _errors(image, reference)
+        runs.append(
+            Run(
+                "mitsuba-path",
+                spp,
+                spp,
+                statistics.median(times),
+                tuple(times),
+                None,
+                de,
+                p99,
+                ssim,
+                None,
+                pixels,
+            )
+        )
+    return runs
+
+
+def whole_process_seconds(scene_path: Path, renderer: str, spp: int = PROCESS_SPP) -> float:
+    """Wall time of `tracer render` as a fresh process (imports and JIT included)."""
+    out = Path(f"/tmp/tracer-bench-{renderer}.npy")
+    start = time.perf_counter()
+    subprocess.run(
+        [sys.executable, "-m", "harness.cli", "render", str(scene_path), "-o", str(out),
+         "--renderer", renderer, "--spp", str(spp)],
+        check=True,
+        capture_output=True,
+    )  # fmt: skip
+    seconds = time.perf_counter() - start
+    out.unlink(missing_ok=True)
+    return seconds
+
+
+def time_to_error(runs: list[Run], target: float) -> float | None:
+    """Seconds a configuration needs to reach `target` Delta E mean, interpolated
+    linearly in log(time) against log(error) between the runs that bracket it."""
+    points = sorted((r.seconds, r.delta_e_mean) for r in runs if r.seconds > 0)
+    for (t0, e0), (t1, e1) in zip(points, points[1:], strict=False):
+        if e0 >= target >= e1 and e0 > 0 and e1 > 0 and e0 != e1:
+            f = (math.log(e0) - math.log(target)) / (math.log(e0) - math.log(e1))
+            return math.exp(math.log(t0) + f * (math.log(t1) - math.log(t0)))
+    if points and points[0][1] <= target:
+        return points[0][0]  # already reached by the cheapest run
+    return None
+
+
+def derived(bench: SceneBench) -> dict:
+    """Throughput ratios at equal spp and speed-ups at equal error."""
+    by = {}
+    for r in bench.runs:
+        by.setdefault(r.renderer, []).append(r)
+    out: dict = {"throughput": {}, "equal_error": {}}
+    tracer_plain = {r.spp: r for r in by.get("tracer", [])}
+    strat = {r.spp: r for r in by.get("mitsuba-stratified", [])}
+    for spp in sorted(set(tracer_plain) & set(strat)):
+        t, m = tracer_plain[spp], strat[spp]
+        out["throughput"][spp] = {
+            "tracer_msps": t.msamples_per_second,
+            "mitsuba_msps": m.msamples_per_second,
+            "ratio": m.seconds / t.seconds,
+            "tracer_mrays_per_s": (t.rays or 0) / t.seconds / 1e6,
+        }
+    for target in TARGET_ERRORS:
+        times = {name: time_to_error(runs, target) for name, runs in by.items()}
+        mitsuba = {k: v for k, v in times.items() if k.startswith("mitsuba") and v}
+        ours = {k: v for k, v in times.items() if k.startswith("tracer") and v}
+        best_m = min(mitsuba.items(), key=lambda kv: kv[1]) if mitsuba else None
+        best_t = min(ours.items(), key=lambda kv: kv[1]) if ours else None
+        out["equal_error"][str(target)] = {
+            "times": times,
+            "fastest_mitsuba": best_m[0] if best_m else None,
+            "fastest_tracer": best_t[0] if best_t else None,
+            "speedup": best_m[1] / best_t[1] if best_m and best_t else None,
+        }
+    ts = bench.thread_seconds
+    if ts.get("1") and ts.get("all"):
+        out["thread_scaling"] = ts["1"] / ts["all"]
+    return out
+
+
+def bench_scene(
+    path: Path, spps: Sequence[int] = SPPS, reference_spp: int = REFERENCE_SPP, log=print
+) -> SceneBench:
+    """Run the whole benchmark on one scene."""
+    from reference import cached_reference
+
+    scene = tracer.load_scene(path)
+    cam = scene.camera
+    bench = SceneBench(str(path), scene.info.title, cam.width, cam.height, scene.has_reflection)
+    log(f"{path.name}: converged reference at {reference_spp} spp (cached after the first run)")
+    start = time.perf_counter()
+    reference = cached_reference(scene, spp=reference_spp).image
+    bench.reference_seconds = time.perf_counter() - start
+    log(f"{path.name}: tracer")
+    bench.runs += tracer_runs(scene, reference, spps)
+    log(f"{path.name}: Mitsuba")
+    bench.runs += mitsuba_runs(scene, reference, spps)
+    log(f"{path.name}: whole-process and thread scaling")
+    for renderer in ("tracer", "mitsuba"):
+        bench.process_seconds[renderer] = whole_process_seconds(path, renderer)
+    for label, threads in (("1", 1), ("all", None)):
+        _, times = _timed(lambda t=threads: tracer.render(scene, spp=PROCESS_SPP, threads=t))
+        bench.thread_seconds[label] = statistics.median(times)
+    return bench
+
+
+def bench_record_scene(bench: SceneBench) -> dict:
+    runs = [{**asdict(r), "msamples_per_second": r.msamples_per_second} for r in bench.runs]
+    return {
+        "path": bench.path,
+        "title": bench.title,
+        "size": [bench.width, bench.height],
+        "has_reflection": bench.has_reflection,
+        "reference_spp": REFERENCE_SPP,
+        "reference_seconds": bench.reference_seconds,
+        "runs": runs,
+        "process_seconds": bench.process_seconds,
+        "thread_seconds": bench.thread_seconds,
+        "derived": derived(bench),
+    }

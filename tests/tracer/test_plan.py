@@ -1,0 +1,51 @@
+"""The plan: specialisations are taken only where they cannot change the image."""
+
+from pathlib import Path
+
+import numpy as np
+
+import tracer
+
+SCENES = Path(__file__).parents[2] / "scenes"
+
+
+def test_a_lone_convex_object_needs_no_shadow_rays_and_the_image_is_unchanged():
+    scene = tracer.load_scene(SCENES / "sphere-one-light.toml")
+    plan = tracer.make_plan(scene)
+    assert not plan.shadow_rays and "cannot shadow itself" in plan.shadow_reason
+    fast = tracer.render(scene, spp=4)
+    full = tracer.render(scene, spp=4, specialise=False)
+    assert fast.image.tobytes() == full.image.tobytes()
+    assert fast.rays < full.rays
+
+
+def test_several_objects_or_a_two_sided_one_keep_shadow_rays():
+    assert tracer.make_plan(tracer.load_scene(SCENES / "multi-light-coloured.toml")).shadow_rays
+    import dataclasses
+
+    scene = tracer.load_scene(SCENES / "sphere-one-light.toml")
+    m = scene.materials["red"]
+    two = dataclasses.replace(scene, materials={"red": dataclasses.replace(m, two_sided=True)})
+    assert tracer.make_plan(two).shadow_rays
+
+
+def test_explain_names_every_choice():
+    scene = tracer.load_scene(SCENES / "mirror-sphere.toml")
+    lines = tracer.explain(tracer.make_plan(scene), adaptive=True, numerics="robust", threads=2)
+    text = "\n".join(lines)
+    for words in (
+        "double",
+        "shadow rays: traced",
+        "reflected rays: traced",
+        "adaptive",
+        "threads: 2",
+    ):
+        assert words in text
+
+
+def test_no_reflective_material_means_no_reflected_rays():
+    scene = tracer.load_scene(SCENES / "shadows-every-kind.toml")
+    plan = tracer.make_plan(scene)
+    assert not plan.reflection
+    assert not tracer.render(scene, spp=1).reflected.any()
+    assert np.isfinite(tracer.render(scene, spp=1).image).all()
