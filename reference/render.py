@@ -64,10 +64,15 @@ class ReferenceRender:
     from_cache: bool = False
 
 
+# Samplers whose sample count Mitsuba rounds up to a grid of strata.
+SQUARE_SAMPLERS = ("stratified", "multijitter")
+
+
 def pass_spp(spp: int, pixels: int, sampler: str = "stratified") -> int:
     """Samples per pixel of each pass: the largest divisor of `spp` within the limits.
 
-    For `stratified` it is also a perfect square (Mitsuba rounds others up).
+    For `stratified` and `multijitter` it is also a perfect square (Mitsuba
+    rounds other counts up, so a pass would take more samples than it says).
 
     Examples
     --------
@@ -81,7 +86,7 @@ def pass_spp(spp: int, pixels: int, sampler: str = "stratified") -> int:
     limit = max(1, min(spp, MAX_PASS_SPP, MAX_PASS_SAMPLES // max(pixels, 1)))
     for q in range(limit, 0, -1):
         square = math.isqrt(q) ** 2 == q
-        if spp % q == 0 and (square or sampler != "stratified"):
+        if spp % q == 0 and (square or sampler not in SQUARE_SAMPLERS):
             return q
     return 1
 
