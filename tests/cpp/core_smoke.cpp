@@ -34,7 +34,7 @@ Scene make_scene(Numerics numerics) {
     Scene s;
     s.spheres.push_back({{0, 1, 0}, 1.0});
     s.info[kSphere].push_back({1, 0});
-    s.planes.push_back({{0, 1, 0}, 0.0});
+    s.planes.push_back(Plane::from_coefficients({0, 2, 0}, 0.0));
     s.info[kPlane].push_back({0, 1});
     s.infinite_cylinders.push_back({{3, 0, 3}, 0.4, 1});
     s.info[kCylinderInfinite].push_back({0, 2});

@@ -42,11 +42,8 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
         s.spheres.push_back({vec_at(spheres, i, 0), spheres(i, 3)});
     add_info(s.info[kSphere], sphere_info, spheres.shape(0));
     require_columns(planes, 4, "planes");
-    for (size_t i = 0; i < planes.shape(0); ++i) {
-        Vec3 n = vec_at(planes, i, 0);
-        double len = length(n);
-        s.planes.push_back({n / len, planes(i, 3) / len});
-    }
+    for (size_t i = 0; i < planes.shape(0); ++i)
+        s.planes.push_back(Plane::from_coefficients(vec_at(planes, i, 0), planes(i, 3)));
     add_info(s.info[kPlane], plane_info, planes.shape(0));
     require_columns(icyl, 5, "infinite cylinders");
     for (size_t i = 0; i < icyl.shape(0); ++i) {

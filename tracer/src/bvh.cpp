@@ -150,11 +150,26 @@ struct Builder {
 
 void Bvh::build(TriangleSet &tris) {
     nodes_.clear();
-    if (tris.size() == 0) return;
     Builder b(tris);
-    b.build(0, int(tris.size()), 0);
+    // Triangles with an exactly zero cross product (collinear or repeated vertices)
+    // have no plane and no normal: left out, so no ray can hit one. The watertight
+    // test alone would not refuse them, since its rounded edge functions need not
+    // sum to exactly zero for them.
+    b.order.erase(std::remove_if(b.order.begin(), b.order.end(),
+                                 [&](int t) {
+                                     Vec3 v0 = tris.vertex(t, 0);
+                                     Vec3 c = cross(tris.vertex(t, 1) - v0, tris.vertex(t, 2) - v0);
+                                     return !(dot(c, c) > 0.0);
+                                 }),
+                  b.order.end());
+    if (b.order.empty()) {
+        tris.indices.clear();
+        tris.group.clear();
+        return;
+    }
+    b.build(0, int(b.order.size()), 0);
     // Put the triangles in leaf order so each leaf is a contiguous range.
-    std::vector<int32_t> indices(tris.indices.size()), group(tris.group.size());
+    std::vector<int32_t> indices(3 * b.order.size()), group(b.order.size());
     for (size_t i = 0; i < b.order.size(); ++i) {
         int src = b.order[i];
         for (int c = 0; c < 3; ++c) indices[3 * i + c] = tris.indices[3 * src + c];

@@ -1,0 +1,36 @@
+"""`python -m harness.hardcases [--json PATH] [--no-mitsuba]`: measure and print the table.
+
+Exit status 0 when the tracer passes every case, 1 when it fails one, 2 on bad
+usage, 130 when interrupted (no JSON is written then).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from .registry import run_all
+from .table import format_header, format_row, format_table, write_table
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m harness.hardcases", description=__doc__)
+    parser.add_argument("--json", metavar="PATH", help="write the table as JSON here")
+    parser.add_argument("--no-mitsuba", action="store_true", help="skip the Mitsuba column")
+    args = parser.parse_args(argv)
+    try:
+        print(format_header(), flush=True)
+        run = run_all(
+            mitsuba=not args.no_mitsuba, on_record=lambda r: print(format_row(r), flush=True)
+        )
+    except KeyboardInterrupt:
+        return 130
+    print(format_table(run).splitlines()[-1])
+    if args.json:
+        print(f"wrote {write_table(run, args.json)}")
+    return 0 if all(r.tracer_passes for r in run.records) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

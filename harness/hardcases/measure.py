@@ -1,0 +1,83 @@
+"""The same query through every renderer of the table, scored by one function.
+
+A case states its rays once and how to score an answer; these helpers run the
+tracer in each `numerics` mode the case compares, and Mitsuba when asked, and
+return the figures keyed by table column.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+import tracer
+from tracer.scene import SceneObject
+
+from .mitsuba_rays import MitsubaScene
+from .record import MITSUBA, numerics_of
+from .scenes import scene_of
+
+Score = Callable[[np.ndarray, np.ndarray], float]
+
+
+def hit_figures(
+    objects: Sequence[SceneObject],
+    o: np.ndarray,
+    d: np.ndarray,
+    score: Score,
+    modes: Sequence[str],
+    mitsuba: bool,
+    standin_size: float = 1e4,
+) -> dict[str, float | None]:
+    """score(t, prim) of the nearest hits, per column (`MITSUBA` is None when skipped)."""
+    scene = scene_of(objects)
+    out: dict[str, float | None] = {}
+    for column in modes:
+        hits = tracer.intersect(scene, o, d, numerics=numerics_of(column))
+        out[column] = score(hits.t, hits.prim)
+    out[MITSUBA] = score(*MitsubaScene(objects, standin_size).intersect(o, d)) if mitsuba else None
+    return out
+
+
+def shadow_figures(
+    objects: Sequence[SceneObject],
+    o: np.ndarray,
+    d: np.ndarray,
+    lights: np.ndarray,
+    score: Callable[[np.ndarray], float],
+    modes: Sequence[str],
+    mitsuba: bool,
+    standin_size: float = 1e4,
+) -> dict[str, float | None]:
+    """score(verdicts) of `shadow_query` (-1 miss, 0 lit, 1 occluded), per column."""
+    scene = scene_of(objects)
+    out: dict[str, float | None] = {}
+    for column in modes:
+        out[column] = score(tracer.shadow_query(scene, o, d, lights, numerics=numerics_of(column)))
+    out[MITSUBA] = (
+        score(MitsubaScene(objects, standin_size).shadow(o, d, lights)) if mitsuba else None
+    )
+    return out
+
+
+def bounce_figures(
+    objects: Sequence[SceneObject],
+    o: np.ndarray,
+    d: np.ndarray,
+    max_bounces: int,
+    score: Callable[[np.ndarray], float],
+    modes: Sequence[str],
+    mitsuba: bool,
+    standin_size: float = 1e4,
+) -> dict[str, float | None]:
+    """score(bounce counts) of `bounce_query`, per column."""
+    scene = scene_of(objects)
+    out: dict[str, float | None] = {}
+    for column in modes:
+        counts = tracer.bounce_query(scene, o, d, max_bounces, numerics=numerics_of(column))
+        out[column] = score(counts)
+    out[MITSUBA] = (
+        score(MitsubaScene(objects, standin_size).bounce(o, d, max_bounces)) if mitsuba else None
+    )
+    return out

@@ -1,0 +1,70 @@
+"""The hard-case table: JSON (schema `whitted-hard-cases`, version 1) and plain text."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from tracer.atomic import write_bytes_atomic
+
+from .record import COLUMNS, CaseRecord
+from .registry import Run
+
+SCHEMA = "whitted-hard-cases"
+SCHEMA_VERSION = 1
+
+
+def table_record(run: Run) -> dict[str, Any]:
+    """The JSON object of a run."""
+    return {
+        "schema": SCHEMA,
+        "schema_version": SCHEMA_VERSION,
+        "mitsuba_version": run.mitsuba_version,
+        "variant": run.variant,
+        "columns": list(COLUMNS),
+        "cases": [r.to_json() for r in run.records],
+    }
+
+
+def write_table(run: Run, path: str | Path) -> Path:
+    """Write the run's JSON to `path` atomically (whole or not at all)."""
+    path = Path(path)
+    text = json.dumps(table_record(run), indent=2, allow_nan=False) + "\n"
+    write_bytes_atomic(path, text.encode())
+    return path
+
+
+def _cell(value: float | None) -> str:
+    if value is None:
+        return "-"
+    if not math.isfinite(value):
+        return "nan" if math.isnan(value) else "inf"
+    if value == 0 or 1e-2 <= abs(value) < 1e6:
+        return f"{value:.4g}"
+    return f"{value:.2e}"
+
+
+def format_row(record: CaseRecord) -> str:
+    """One line of the text table."""
+    cells = "".join(f"{_cell(record.figures.get(c)):>20}" for c in COLUMNS)
+    verdict = "ok" if record.tracer_passes else "FAIL"
+    return f"{record.name:<36}{cells}  {verdict:<5}{record.unit}"
+
+
+def format_header() -> str:
+    """The text table's header line."""
+    return f"{'case':<36}" + "".join(f"{c:>20}" for c in COLUMNS) + "  tracer unit"
+
+
+def format_table(run: Run) -> str:
+    """The whole run as a text table, with the Mitsuba version it was measured with."""
+    lines = [format_header(), *map(format_row, run.records)]
+    who = f"Mitsuba {run.mitsuba_version} ({run.variant})" if run.variant else "Mitsuba skipped"
+    failed = [r.name for r in run.records if not r.tracer_passes]
+    lines.append(
+        f"{who}; tracer fails {len(failed)} of {len(run.records)} cases"
+        + (f": {', '.join(failed)}" if failed else "")
+    )
+    return "\n".join(lines)
