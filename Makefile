@@ -22,8 +22,12 @@ $(SETUP_STAMP): pyproject.toml CMakeLists.txt
 
 setup: $(SETUP_STAMP)
 
+# The hard-case table goes into the report folder first, so the report shows it;
+# either failing fails the job, but the report is written all the same.
 conform: setup
-	tracer conform --report $(REPORT)
+	mkdir -p $(REPORT)
+	hard=0; $(PYTHON) -m harness.hardcases --json $(REPORT)/hard-cases.json || hard=$$?; \
+	tracer conform --report $(REPORT) && exit $$hard
 
 test: setup lint pytest sanitize
 

@@ -156,6 +156,7 @@ def build_report(
     images_dir: Path,
     failures_only: bool = False,
     bench: dict | None = None,
+    hard_cases: dict | None = None,
 ) -> Report:
     """The report's data, writing each scene's images into `images_dir`."""
     shown = [s for s in suite.scenes if not (failures_only and s.passed)]
@@ -178,7 +179,29 @@ def build_report(
         delta_e_scale_max=DELTA_E_SCALE_MAX,
         ssim_scale_min=SSIM_SCALE_MIN,
         bench=_bench_plots(bench),
+        hard_cases=hard_cases,
     )
+
+
+# Files other tools leave in a report folder, kept when the folder is rewritten.
+KEPT_FILES = ("bench.json", "hard-cases.json")
+
+
+def _read_kept(path: Path, reader):
+    """A kept file's contents, or None when absent or of another schema (not fatal)."""
+    if not path.is_file():
+        return None
+    try:
+        return reader(path)
+    except (ValueError, OSError):
+        return None
+
+
+def _read_hard_cases(path: Path) -> dict:
+    record = json.loads(path.read_text())
+    if record.get("schema") != "whitted-hard-cases" or record.get("schema_version") != 1:
+        raise ValueError(f"{path}: not a whitted-hard-cases v1 file")
+    return record
 
 
 def _bench_plots(bench: dict | None) -> list[dict]:
@@ -211,23 +234,21 @@ def write_report(
 ) -> Path:
     """Write the report folder `out_dir` whole; returns the path of its index.html.
 
-    A bench.json that `tracer bench --report` left in the folder is kept, and its
-    time-against-error plots are shown.
+    A bench.json that `tracer bench --report` left in the folder, and a
+    hard-cases.json that `python -m harness.hardcases --json` wrote there, are
+    kept, and shown: the time-against-error plots and the hard-case table.
     """
     out_dir = Path(out_dir)
-    bench = None
-    if (out_dir / "bench.json").is_file():
-        try:
-            bench = read_json(out_dir / "bench.json")
-        except ValueError:
-            bench = None  # another schema or version: left out, not fatal
+    bench = _read_kept(out_dir / "bench.json", read_json)
+    hard = _read_kept(out_dir / "hard-cases.json", _read_hard_cases)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
     try:
         (tmp / "images").mkdir()
-        report = build_report(suite, record, tmp / "images", failures_only, bench)
-        if bench is not None:
-            shutil.copy2(out_dir / "bench.json", tmp / "bench.json")
+        report = build_report(suite, record, tmp / "images", failures_only, bench, hard)
+        for name in KEPT_FILES:
+            if (out_dir / name).is_file():
+                shutil.copy2(out_dir / name, tmp / name)
         (tmp / "index.html").write_text(render_html(report), encoding="utf-8")
         (tmp / "results.json").write_text(json.dumps(record, indent=1, allow_nan=False))
         old = None

@@ -70,3 +70,4 @@ class Report:
     delta_e_scale_max: float
     ssim_scale_min: float
     bench: list[dict] = field(default_factory=list)  # speed-against-error plots (SVG)
+    hard_cases: dict | None = None  # the hard-case table (harness.hardcases JSON)

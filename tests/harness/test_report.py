@@ -58,3 +58,25 @@ def test_write_report_replaces_the_folder_whole(tmp_path):
     results = json.loads((out / "results.json").read_text())
     assert results["schema"] == SCHEMA and results["schema_version"] == SCHEMA_VERSION
     assert [p.name for p in tmp_path.iterdir()] == ["report"]  # no temporary left
+
+
+def test_hard_case_table_is_shown_and_escaped(tmp_path):
+    suite, record = synthetic_suite()
+    hard = {
+        "schema": "whitted-hard-cases",
+        "schema_version": 1,
+        "mitsuba_version": "3.9.1",
+        "variant": "llvm_ad_rgb",
+        "columns": ["tracer", "mitsuba"],
+        "cases": [
+            {
+                "name": "far-sphere-1e4",
+                "setup": "<b>rays</b>",
+                "unit": "%",
+                "figures": {"tracer": 0.0, "mitsuba": None},
+                "tracer_passes": True,
+            }
+        ],
+    }
+    html = render_html(build_report(suite, record, tmp_path, hard_cases=hard))
+    assert "far-sphere-1e4" in html and "&lt;b&gt;rays&lt;/b&gt;" in html
