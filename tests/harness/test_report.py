@@ -80,3 +80,14 @@ def test_hard_case_table_is_shown_and_escaped(tmp_path):
     }
     html = render_html(build_report(suite, record, tmp_path, hard_cases=hard))
     assert "far-sphere-1e4" in html and "&lt;b&gt;rays&lt;/b&gt;" in html
+
+
+def test_the_page_names_no_network_resource(tmp_path):
+    import re
+
+    suite, record = synthetic_suite()
+    html = render_html(build_report(suite, record, tmp_path))
+    # Every src/href is a local file, a data: URI or an in-page anchor.
+    refs = re.findall(r'(?:src|href)="([^"]*)"', html)
+    assert refs and all(r.startswith(("images/", "data:", "#")) for r in refs), refs
+    assert "http://" not in html and "https://" not in html and "//cdn" not in html
