@@ -21,3 +21,8 @@ MAX_TRIANGLES = 5_000_000
 MAX_COORDINATE = 1e9
 # Bytes of a scene file: a TOML scene is a few kB; meshes live in their own files.
 MAX_SCENE_BYTES = 16 * 1024 * 1024
+# A light's intensity and colour: with the distance floor of the core's spawn
+# offset (1e-9 relative), 32 such lights through 64 mirror bounces stay below
+# float32's largest value, so every accepted scene renders finite pixels.
+MAX_INTENSITY = 1e12
+MAX_LIGHT_COLOR = 1e3

@@ -296,8 +296,12 @@ def _lights(ctx: _Ctx, items: Any) -> tuple[PointLight, ...]:
         if body.get("type", "point") != "point":
             raise lctx.sub("type").fail(f"expected 'point', got {body['type']!r}")
         position = _vec3(lctx.sub("position"), _required(lctx, body, "position"))
-        color = _get(body, lctx, "color", lambda c, v: _vec3(c, v, 0.0), (1.0, 1.0, 1.0))
-        intensity = _number(lctx.sub("intensity"), _required(lctx, body, "intensity"), 0.0)
+        color = _get(
+            body, lctx, "color", lambda c, v: _vec3(c, v, 0.0, limits.MAX_LIGHT_COLOR), (1.0,) * 3
+        )
+        intensity = _number(
+            lctx.sub("intensity"), _required(lctx, body, "intensity"), 0.0, limits.MAX_INTENSITY
+        )
         lights.append(PointLight(position, color, intensity))
     return tuple(lights)
 

@@ -200,3 +200,25 @@ def test_light_behind_the_surface_adds_nothing():
     body = LIT_SPHERE.replace("-4]", "4]")
     value, _ = centre_pixel(scene_from(body.format(lx=0, ly=0), width=11, height=11, fov=2), spp=1)
     np.testing.assert_array_equal(value, 0.0)
+
+
+def test_a_light_on_the_surface_renders_finite():
+    # Found by the 10,000-scene fuzz run: a light 2e-85 from a plane gave 1/r^2 = inf.
+    body = """
+    [materials.m]
+    color = [0.0, 1.0, 0.0]
+    [[lights]]
+    position = [0.0, 1.0, 2e-85]
+    intensity = 1.0
+    [[objects]]
+    type = "plane"
+    normal = [0.0, 0.0, 1.0]
+    d = 0.0
+    material = "m"
+    """
+    scene = scene_from(body, width=1, height=1, fov=1)
+    scene = _with_camera(
+        scene, position=(0.0, 1.0, 2e-85), look_at=(0.0, 0.0, 0.0), up=(0.0, 0.0, -1.0)
+    )
+    image = tracer.render(scene, spp=1).image
+    assert np.isfinite(image).all() and image.max() > 0

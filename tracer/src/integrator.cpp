@@ -18,7 +18,11 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
     for (int i = 0; i < int(scene.lights.size()); ++i) {
         const PointLight &light = scene.lights[i];
         Vec3 to_light = light.position - p;
-        double r2 = dot(to_light, to_light);
+        // A light closer to the surface than a spawned ray's offset sits on it: its
+        // distance is floored there, so 1 / r^2 stays finite (a light at the hit point
+        // would otherwise give infinite radiance).
+        double floor = kRelativeOffset * std::max(1.0, max_abs_component(p));
+        double r2 = std::max(dot(to_light, to_light), floor * floor);
         double cos_theta = dot(n, to_light) / std::sqrt(r2);
         if (!(cos_theta > 0.0)) continue;  // facing away: no light, no shadow ray
         // Step 1: the shadow segment from just off the surface to just before the
