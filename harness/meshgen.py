@@ -72,6 +72,21 @@ def torus(major: float, minor: float, segments: int, rings: int) -> tuple[np.nda
     return verts, np.array(faces, np.int32)
 
 
+def _grid_faces(n: int, checker_flip: bool = False) -> np.ndarray:
+    """Two triangles per cell of an (n+1) x (n+1) vertex grid, in row order; with
+    `checker_flip` the first triangle of every other cell is wound backwards."""
+    faces = []
+    for i in range(n):
+        for j in range(n):
+            a, b = i * (n + 1) + j, (i + 1) * (n + 1) + j
+            c, d = b + 1, a + 1
+            first, second = (a, d, c), (a, c, b)
+            if checker_flip and (i + j) % 2:
+                first = first[::-1]
+            faces += [first, second]
+    return np.array(faces, np.int32)
+
+
 def height_field(
     n: int, size: float, amplitude: float, seed: int = 0
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -85,17 +100,7 @@ def height_field(
         + 0.5 * np.sin(3.3 * (x + z) + phases[2])
     )
     verts = np.stack([x, y, z], -1).reshape(-1, 3)
-    faces = []
-    for i in range(n):
-        for j in range(n):
-            a, b, c, d = (
-                i * (n + 1) + j,
-                (i + 1) * (n + 1) + j,
-                (i + 1) * (n + 1) + j + 1,
-                i * (n + 1) + j + 1,
-            )
-            faces += [(a, d, c), (a, c, b)]
-    return verts, np.array(faces, np.int32)
+    return verts, _grid_faces(n)
 
 
 def mixed_winding(n: int, size: float) -> tuple[np.ndarray, np.ndarray]:
@@ -103,20 +108,7 @@ def mixed_winding(n: int, size: float) -> tuple[np.ndarray, np.ndarray]:
     xs = np.linspace(-size / 2, size / 2, n + 1)
     x, y = np.meshgrid(xs, xs, indexing="ij")
     verts = np.stack([x, y, np.zeros_like(x)], -1).reshape(-1, 3)
-    faces = []
-    for i in range(n):
-        for j in range(n):
-            a, b, c, d = (
-                i * (n + 1) + j,
-                (i + 1) * (n + 1) + j,
-                (i + 1) * (n + 1) + j + 1,
-                i * (n + 1) + j + 1,
-            )
-            first, second = (a, d, c), (a, c, b)
-            if (i + j) % 2:
-                first = first[::-1]
-            faces += [first, second]
-    return verts, np.array(faces, np.int32)
+    return verts, _grid_faces(n, checker_flip=True)
 
 
 def obj_text(vertices: np.ndarray, faces: np.ndarray) -> str:

@@ -57,6 +57,23 @@ def scene_from(body: str, **header) -> tracer.Scene:
     return tracer.parse_scene(Path("test.toml"), scene_text(body, **header).encode())
 
 
+def one_object(kind: str, fields: str) -> tracer.Scene:
+    """A scene of one object of `kind` (its other TOML lines in `fields`), grey, one light."""
+    return scene_from(
+        f"""
+        [materials.m]
+        color = [0.5, 0.5, 0.5]
+        [[lights]]
+        position = [0, 5, -5]
+        intensity = 10
+        [[objects]]
+        type = "{kind}"
+        {fields}
+        material = "m"
+        """
+    )
+
+
 @pytest.fixture
 def make_scene():
     return scene_from

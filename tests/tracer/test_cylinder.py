@@ -6,25 +6,13 @@ import pytest
 import tracer
 from tracer.scene import KIND_CODE
 
-from .conftest import scene_from
+from .conftest import one_object
 
 AXES = {"x": 0, "y": 1, "z": 2}
 
 
 def cylinder(fields: str):
-    return scene_from(
-        f"""
-        [materials.m]
-        color = [0.5, 0.5, 0.5]
-        [[lights]]
-        position = [0, 5, -5]
-        intensity = 10
-        [[objects]]
-        type = "cylinder"
-        {fields}
-        material = "m"
-        """
-    )
+    return one_object("cylinder", fields)
 
 
 @pytest.mark.parametrize("axis", "xyz")

@@ -5,24 +5,11 @@ import pytest
 
 import tracer
 
-from .conftest import scene_from
+from .conftest import one_object
 
 
 def plane(normal, d):
-    return scene_from(
-        f"""
-        [materials.m]
-        color = [0.5, 0.5, 0.5]
-        [[lights]]
-        position = [0, 5, -5]
-        intensity = 10
-        [[objects]]
-        type = "plane"
-        normal = {[float(c) for c in normal]}
-        d = {d}
-        material = "m"
-        """
-    )
+    return one_object("plane", f"normal = {[float(c) for c in normal]}\nd = {d}")
 
 
 def test_t_and_normal_match_the_closed_form():

@@ -6,7 +6,7 @@ import pytest
 import tracer
 from tracer.scene import KIND_CODE
 
-from .conftest import scene_from
+from .conftest import one_object
 
 # The core computes in double; its hits agree with the closed form to this
 # relative error (a few hundred ulps covers the projection onto the surface).
@@ -14,20 +14,7 @@ T_RTOL = 1e-12
 
 
 def one_sphere(center=(0.0, 0.0, 0.0), radius=1.0):
-    return scene_from(
-        f"""
-        [materials.m]
-        color = [0.5, 0.5, 0.5]
-        [[lights]]
-        position = [0, 5, -5]
-        intensity = 10
-        [[objects]]
-        type = "sphere"
-        center = {list(center)}
-        radius = {radius}
-        material = "m"
-        """
-    )
+    return one_object("sphere", f"center = {list(center)}\nradius = {radius}")
 
 
 def test_grid_of_rays_hits_exactly_inside_the_disc():

@@ -5,25 +5,13 @@ import pytest
 
 import tracer
 
-from .conftest import scene_from
+from .conftest import one_object
 
 V = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]]  # normal (v2-v1) x (v3-v1) = +z
 
 
 def triangle(vertices=V):
-    return scene_from(
-        f"""
-        [materials.m]
-        color = [0.5, 0.5, 0.5]
-        [[lights]]
-        position = [0, 5, -5]
-        intensity = 10
-        [[objects]]
-        type = "triangle"
-        vertices = {vertices}
-        material = "m"
-        """
-    )
+    return one_object("triangle", f"vertices = {vertices}")
 
 
 def test_grid_hits_exactly_inside_the_triangle():
