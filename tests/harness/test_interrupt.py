@@ -12,33 +12,34 @@ SCENE = Path(__file__).parents[2] / "scenes" / "tutorial-showcase.toml"
 STOP_SECONDS = 2.0
 
 
-def test_ctrl_c_stops_a_render_with_130_and_no_output(tmp_path):
+def interrupt_render(tmp_path: Path, extra: list[str], wait: float) -> None:
+    """Start `tracer render`, send SIGINT `wait` s into the render, check how it stops."""
     out = tmp_path / "out.exr"
     # 16384 spp of a 320x240 scene takes minutes: it is surely still running.
+    args = ["render", str(SCENE), "-o", str(out), "--spp", "16384", *extra]
     proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "harness.cli",
-            "render",
-            str(SCENE),
-            "-o",
-            str(out),
-            "--spp",
-            "16384",
-        ],
+        [sys.executable, "-m", "harness.cli", *args],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
     assert proc.stdout.readline().startswith("rendering")
-    time.sleep(0.3)  # into the C++ loop
+    time.sleep(wait)  # into the render loop
     assert proc.poll() is None
     sent = time.monotonic()
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
+    _, err = proc.communicate(timeout=60)
     stopped = time.monotonic() - sent
     assert proc.returncode == 130, err
     assert stopped < STOP_SECONDS, f"took {stopped:.2f} s to stop"
     assert "Traceback" not in err
     assert os.listdir(tmp_path) == []
+
+
+def test_ctrl_c_stops_a_render_with_130_and_no_output(tmp_path):
+    interrupt_render(tmp_path, [], wait=0.3)
+
+
+def test_ctrl_c_stops_a_mitsuba_reference_between_passes(tmp_path):
+    # Mitsuba renders in passes of at most 256 spp; the first one also compiles.
+    interrupt_render(tmp_path, ["--renderer", "mitsuba"], wait=3.0)
