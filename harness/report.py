@@ -224,6 +224,10 @@ def render_html(report: Report) -> str:
         lstrip_blocks=True,
     )
     env.filters["num"] = lambda x, fmt="%.4f": "n/a" if x is None else fmt % x
+    # Hard-case figures: numbers, None (not measured) or a string such as "inf".
+    env.filters["figure"] = lambda x: (
+        "-" if x is None else (x if isinstance(x, str) else f"{x:.4g}")
+    )
     css = (TEMPLATES / "report.css").read_text()
     js = (TEMPLATES / "report.js").read_text()
     return env.get_template("report.html.j2").render(r=report, css=css, js=js)

@@ -73,13 +73,14 @@ def test_hard_case_table_is_shown_and_escaped(tmp_path):
                 "name": "far-sphere-1e4",
                 "setup": "<b>rays</b>",
                 "unit": "%",
-                "figures": {"tracer": 0.0, "mitsuba": None},
+                "figures": {"tracer": 0.0, "mitsuba": "inf"},
                 "tracer_passes": True,
             }
         ],
     }
     html = render_html(build_report(suite, record, tmp_path, hard_cases=hard))
     assert "far-sphere-1e4" in html and "&lt;b&gt;rays&lt;/b&gt;" in html
+    assert "<td>inf</td>" in html and "<td>0</td>" in html
 
 
 def test_the_page_names_no_network_resource(tmp_path):
