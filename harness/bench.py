@@ -76,15 +76,24 @@ class SceneBench:
     reference_seconds: float = 0.0
 
 
-def _timed(render: Callable[[], object], repeats: int = REPEATS) -> tuple[object, list[float]]:
-    """Warm up once, then time `repeats` calls; returns the last result and the times."""
-    result = render()
+@dataclass(frozen=True)
+class Timed:
+    """A warm-up call, then `repeats` timed calls of the same render."""
+
+    warmup: object  # the warm-up's result: Mitsuba's JIT compilation is paid here
+    result: object  # the last timed call's result
+    times: list[float]
+
+
+def _timed(render: Callable[[], object], repeats: int = REPEATS) -> Timed:
+    """Warm up once, then time `repeats` calls."""
+    warmup = result = render()
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
         result = render()
         times.append(time.perf_counter() - start)
-    return result, times
+    return Timed(warmup, result, times)
 
 
 def _errors(image: np.ndarray, reference: np.ndarray) -> tuple[float, float, float]:
@@ -97,9 +106,8 @@ def tracer_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int])
     pixels = scene.camera.width * scene.camera.height
     for adaptive in (False, True):
         for spp in spps:
-            result, times = _timed(
-                lambda spp=spp, a=adaptive: tracer.render(scene, spp=spp, adaptive=a)
-            )
+            timed = _timed(lambda spp=spp, a=adaptive: tracer.render(scene, spp=spp, adaptive=a))
+            result, times = timed.result, timed.times
             de, p99, ssim = _errors(result.image, reference)
             runs.append(
                 Run(
@@ -128,10 +136,10 @@ def mitsuba_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int]
         for spp in spps:
             if sampler != "independent" and math.isqrt(spp) ** 2 != spp:
                 continue
-            warm = render_reference(scene, spp=spp, seed=1, sampler=sampler)
-            result, times = _timed(
+            timed = _timed(
                 lambda spp=spp, s=sampler: render_reference(scene, spp=spp, seed=1, sampler=s)
             )
+            result, times = timed.result, timed.times
             de, p99, ssim = _errors(result.image, reference)
             runs.append(
                 Run(
@@ -140,7 +148,7 @@ def mitsuba_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int]
                     spp,
                     statistics.median(times),
                     tuple(times),
-                    warm.compile_seconds,
+                    timed.warmup.compile_seconds,
                     de,
                     p99,
                     ssim,
@@ -169,7 +177,8 @@ def _path_runs(scene, reference, spps, pixels) -> list[Run]:
             image = np.asarray(mi.render(mi_scene, spp=spp, seed=1), dtype=np.float32)
             return image[..., :3]
 
-        image, times = _timed(render)
+        timed = _timed(render)
+        image, times = timed.result, timed.times
         de, p99, ssim = _errors(image, reference)
         runs.append(
             Run(
@@ -272,8 +281,8 @@ def bench_scene(
     for renderer in ("tracer", "mitsuba"):
         bench.process_seconds[renderer] = whole_process_seconds(path, renderer)
     for label, threads in (("1", 1), ("all", None)):
-        _, times = _timed(lambda t=threads: tracer.render(scene, spp=PROCESS_SPP, threads=t))
-        bench.thread_seconds[label] = statistics.median(times)
+        timed = _timed(lambda t=threads: tracer.render(scene, spp=PROCESS_SPP, threads=t))
+        bench.thread_seconds[label] = statistics.median(timed.times)
     return bench
 
 
