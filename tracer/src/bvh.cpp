@@ -207,7 +207,10 @@ template <bool kAnyHit>
 bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, TriangleTest test,
                    int skip_tri, int skip_kind, int &tri) const {
     if (nodes_.empty()) return false;
-    Vec3 inv{1.0 / ray.d.x, 1.0 / ray.d.y, 1.0 / ray.d.z};
+    // A tree of one leaf (a handful of triangles) skips its box: the triangle tests
+    // decide alone, and the reciprocal direction is not needed.
+    const bool lone_leaf = nodes_.size() == 1;
+    Vec3 inv = lone_leaf ? Vec3{} : Vec3{1.0 / ray.d.x, 1.0 / ray.d.y, 1.0 / ray.d.z};
     ShearedRay sheared(ray);
     bool found = false;
     int stack[kMaxDepth + 4];
@@ -215,7 +218,7 @@ bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, Tri
     int node = 0;
     for (;;) {
         const BvhNode &n = nodes_[node];
-        if (hit_box(n, ray.o, inv, range)) {
+        if (lone_leaf || hit_box(n, ray.o, inv, range)) {
             if (n.count > 0) {
                 for (int i = n.first; i < n.first + n.count; ++i) {
                     if (i == skip_tri) continue;

@@ -9,14 +9,18 @@ namespace tracer {
 
 // Nearest t in `range` where a ray, given by its components across the axis
 // (origin relative to the axis fo, direction fd), meets a circle of `radius`.
-// Also returns the farther root in t_far for callers that clip along the axis.
+// Returns both roots, for callers that clip along the axis; roots that cannot lie
+// in `range` may be skipped (false).
 inline bool intersect_circle_2d(double fo0, double fo1, double fd0, double fd1, double radius,
-                                double &t0, double &t1) {
+                                Interval range, double &t0, double &t1) {
     double a = fd0 * fd0 + fd1 * fd1;
     // A ray parallel to the axis has a = 0: it never crosses the side (no 0/0).
     if (a == 0.0) return false;
     double b = fo0 * fd0 + fo1 * fd1;
     double c = fo0 * fo0 + fo1 * fo1 - radius * radius;
+    // From outside (c > 0) moving away (b > 0) both roots are negative: no range
+    // starting at t >= 0 holds them.
+    if (c > 0.0 && b > 0.0 && range.lo >= 0.0) return false;
     // Closest approach across the axis, as for the sphere.
     double l0 = fo0 - fd0 * (b / a), l1 = fo1 - fd1 * (b / a);
     double l = std::sqrt(l0 * l0 + l1 * l1);
@@ -35,7 +39,7 @@ struct InfiniteCylinder {
     bool intersect(const Ray &ray, Interval range, double &t_hit) const {
         double t0, t1;
         if (!intersect_circle_2d(ray.o[u()] - center[u()], ray.o[v()] - center[v()], ray.d[u()],
-                                 ray.d[v()], radius, t0, t1))
+                                 ray.d[v()], radius, range, t0, t1))
             return false;
         if (range.contains(t0)) return t_hit = t0, true;
         if (range.contains(t1)) return t_hit = t1, true;
@@ -83,7 +87,7 @@ struct FiniteCylinder {
         bool found = false;
         // Step 2: the side, clipped to 0 <= w <= height.
         double t0, t1;
-        if (intersect_circle_2d(ou, ov, du, dv, radius, t0, t1)) {
+        if (intersect_circle_2d(ou, ov, du, dv, radius, range, t0, t1)) {
             for (double t : {t0, t1}) {
                 double w = ow + t * dw;
                 if (range.contains(t) && w >= 0.0 && w <= height) {

@@ -17,13 +17,16 @@ struct Sphere {
         double a = dot(ray.d, ray.d);
         double b = dot(f, ray.d);
         double c = dot(f, f) - radius * radius;
-        // Step 2: discriminant from the ray's closest approach l (Hearn and Baker),
+        // Step 2: a cheap rejection. From outside (c > 0) moving away (b > 0) both
+        // roots are negative: no range starting at t >= 0 holds them.
+        if (c > 0.0 && b > 0.0 && range.lo >= 0.0) return false;
+        // Step 3: discriminant from the ray's closest approach l (Hearn and Baker),
         // which keeps its precision for far and tiny spheres where b^2 - a c does not.
         double l = length(f - ray.d * (b / a));
         double disc = a * (radius - l) * (radius + l);
         double t0, t1;
         if (!solve_quadratic(a, b, c, disc, t0, t1)) return false;
-        // Step 3: the nearer root in range, else the farther (origin inside).
+        // Step 4: the nearer root in range, else the farther (origin inside).
         if (range.contains(t0)) return t_hit = t0, true;
         if (range.contains(t1)) return t_hit = t1, true;
         return false;
