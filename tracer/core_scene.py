@@ -45,7 +45,7 @@ def build_core_scene(
 
     `numerics` (see `tracer.numerics.NUMERICS`) picks the robust algorithms or one
     of the textbook ones the hard-case suite compares them with; `adaptive` takes
-    the full spp only where a pilot pass finds pixels that differ (render.h);
+    the full spp only where a pilot at pixel corners and centres finds an edge (render.h);
     `specialise` lets `tracer.plan` drop work the scene cannot need.
     """
     tutorial, offset = numerics_flags(numerics)

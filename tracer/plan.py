@@ -71,6 +71,10 @@ def explain(plan: Plan, adaptive: bool, numerics: str, threads: int | None) -> l
         ("reflected rays: traced, " if plan.reflection else "reflected rays: none, ")
         + plan.reflection_reason,
         "sampling: "
-        + ("adaptive (2x2 pilot, full spp at edges)" if adaptive else "stratified n x n"),
+        + (
+            "adaptive (pilot at pixel corners and centres, full spp at edges)"
+            if adaptive
+            else "stratified n x n"
+        ),
         f"threads: {threads or 'all cores'}; the image does not depend on them",
     ]

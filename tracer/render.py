@@ -31,7 +31,8 @@ class RenderResult:
     kinds : uint8 (H, W), bit `KIND_CODE[k]` where any sample first hit a primitive of kind k.
     shadowed : uint32 (H, W), bit i where light i was occluded at any sample's first hit.
     reflected : bool (H, W), where any sample took a reflected ray.
-    samples : int32 (H, W), samples traced per pixel (spp, or fewer where adaptive).
+    samples : int32 (H, W), samples traced per pixel: spp; where adaptive, the pilot's
+        (the centre and the 1 to 4 corners the pixel owns), plus spp where refined.
     rays : total rays traced (camera, shadow and reflected).
     """
 
@@ -86,8 +87,9 @@ def render(
     faults : planted faults (`tracer.faults.FAULTS`), a testing aid only.
     progress : called with the finished fraction while the render runs.
     numerics : "robust" (default) or a textbook mode of `tracer.numerics`, for comparisons.
-    adaptive : trace a 2 x 2 pilot per pixel and the full spp only where the pilot
-        finds an edge (its samples or neighbours saw different surfaces or shadows).
+    adaptive : trace a pilot at every pixel corner and centre, keep its quadrature
+        where the pixel and its neighbours saw one surface and light set, and the
+        full spp only elsewhere (edges, shadow boundaries, steep gradients).
     specialise : drop work the scene cannot need (`tracer.plan`); off only to measure it.
 
     A KeyboardInterrupt stops the workers within one tile and is re-raised.

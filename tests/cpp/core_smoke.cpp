@@ -96,6 +96,19 @@ int main() {
             bounce_query(s, ray, 8);
         }
     }
+    // Adaptive sampling: the pilot's corner grid and the refinement pass, on an
+    // image whose sides are not multiples of the tile size.
+    {
+        Scene s = make_scene({});
+        s.settings.spp = 16;
+        s.settings.adaptive = true;
+        s.camera = Camera::look_at({0, 2.5, -8}, {0, 0.8, 0}, {0, 1, 0}, 50, 37, 21);
+        std::vector<float> one, three;
+        if (!render(s, 1, one) || !render(s, 3, three))
+            ++failures, std::puts("adaptive: non-finite");
+        if (one.size() != three.size() || std::memcmp(one.data(), three.data(), one.size() * 4))
+            ++failures, std::puts("adaptive: thread counts disagree");
+    }
     // A job destroyed mid-render must stop and join its workers cleanly.
     {
         Scene s = make_scene({});

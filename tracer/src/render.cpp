@@ -7,13 +7,6 @@
 
 namespace tracer {
 
-namespace {
-
-// Pilot samples draw from their own random stream, apart from the final pass's.
-constexpr uint64_t kPilotStream = uint64_t(1) << 40;
-
-}  // namespace
-
 RenderJob::RenderJob(Scene scene, int threads) : scene_(std::move(scene)) {
     int w = scene_.camera.width, h = scene_.camera.height;
     threads_ = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
@@ -21,7 +14,7 @@ RenderJob::RenderJob(Scene scene, int threads) : scene_(std::move(scene)) {
     tile_count_ = tiles_x_ * ((h + kTileSize - 1) / kTileSize);
     n_ = int(std::lround(std::sqrt(double(scene_.settings.spp))));
     // A pilot only pays when the final pass takes more samples than it does.
-    passes_ = scene_.settings.adaptive && n_ > kPilotStrata ? 2 : 1;
+    passes_ = scene_.settings.adaptive && n_ >= kAdaptiveMinStrata ? 2 : 1;
     size_t pixels = size_t(w) * h;
     out_.image.assign(pixels * 3, 0.0f);
     out_.object.assign(pixels, -1);
@@ -59,25 +52,24 @@ bool RenderJob::wait(double timeout_seconds) {
 void RenderJob::drive() {
     const int full = n_ * n_;
     if (passes_ == 1) {
-        run_pass([&](int x, int y) { store(x, y, trace_pixel(x, y, n_, 0), full); });
+        run_pass([&](int x, int y) { store(x, y, trace_pixel(x, y, n_), full); });
         return;
     }
-    // Step 1: the pilot pass, kept where the pixel and its neighbours agree.
-    size_t pixels = size_t(scene_.camera.width) * scene_.camera.height;
-    pilot_uniform_.assign(pixels, 0);
-    pilot_signature_.assign(pixels, 0);
-    const int pilot = kPilotStrata * kPilotStrata;
-    run_pass([&](int x, int y) {
-        PixelSum sum = trace_pixel(x, y, kPilotStrata, kPilotStream);
-        size_t p = size_t(y) * scene_.camera.width + x;
-        pilot_uniform_[p] = sum.uniform;
-        pilot_signature_[p] = sum.signature;
-        store(x, y, sum, pilot);
-    });
+    const size_t w = scene_.camera.width, h = scene_.camera.height;
+    corners_.assign((w + 1) * (h + 1), CornerSample{});
+    centre_signature_.assign(w * h, 0);
+    // Step 1: the pilot, every corner and every centre.
+    run_pass([&](int x, int y) { trace_pilot(x, y); });
     if (cancelled_) return;
-    // Step 2: the full spp where the pilot found a difference.
+    // Step 2: the pilot's quadrature where it holds, else the full spp.
     run_pass([&](int x, int y) {
-        if (needs_refinement(x, y)) store(x, y, trace_pixel(x, y, n_, 0), full);
+        Vec3 value;
+        size_t p = size_t(y) * w + x;
+        if (keep_pilot(x, y, value)) {
+            for (int c = 0; c < 3; ++c) out_.image[p * 3 + c] = float(value[c]);
+        } else {
+            store(x, y, trace_pixel(x, y, n_), full);
+        }
     });
 }
 
@@ -106,34 +98,29 @@ void RenderJob::for_tile(int tile, const std::function<void(int, int)> &pixel) {
         }
 }
 
-RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t stream) const {
+PathRecord RenderJob::trace_point(double fx, double fy) const {
+    const double shift = scene_.faults.half_pixel_camera ? 0.5 : 0.0;
+    return trace_path(scene_, scene_.camera.generate(fx + shift, fy));
+}
+
+RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata) const {
     const uint64_t pixel = uint64_t(y) * scene_.camera.width + x;
     const int central = (strata / 2) * strata + strata / 2;  // stratum nearest the centre
-    const double shift = scene_.faults.half_pixel_camera ? 0.5 : 0.0;
     PixelSum sum;
     // Sample s covers stratum (s % n, s / n), jittered within it; the samples are
     // summed in a fixed order so the result never depends on scheduling.
     for (int s = 0; s < strata * strata; ++s) {
         double u, v;
-        jitter(scene_.settings.seed, pixel, stream + uint64_t(s), u, v);
-        double fx = x + ((s % strata) + u) / strata + shift, fy = y + ((s / strata) + v) / strata;
-        PathRecord rec = trace_path(scene_, scene_.camera.generate(fx, fy));
+        jitter(scene_.settings.seed, pixel, uint64_t(s), u, v);
+        PathRecord rec =
+            trace_point(x + ((s % strata) + u) / strata, y + ((s / strata) + v) / strata);
         sum.radiance += rec.radiance;
         sum.rays += rec.rays;
         if (rec.first.kind >= 0) sum.kinds |= uint8_t(1u << rec.first.kind);
         if (s == central) sum.object = rec.first_object;
         sum.shadowed |= rec.shadowed;
         sum.reflected = sum.reflected || rec.reflected;
-        if (s == 0) sum.signature = rec.signature;
-        sum.uniform = sum.uniform && rec.signature == sum.signature;
-        sum.lo = min(sum.lo, rec.radiance);
-        sum.hi = max(sum.hi, rec.radiance);
     }
-    // Smooth but steep: the samples' spread says the mean is not yet the integral.
-    double inv = 1.0 / (strata * strata);
-    for (int c = 0; c < 3; ++c)
-        if (sum.hi[c] - sum.lo[c] > kPilotContrast * sum.radiance[c] * inv + kPilotFloor)
-            sum.uniform = false;
     return sum;
 }
 
@@ -152,18 +139,67 @@ void RenderJob::store(int x, int y, const PixelSum &sum, int samples) {
     out_.rays[p] += sum.rays;
 }
 
-bool RenderJob::needs_refinement(int x, int y) const {
+void RenderJob::trace_pilot(int x, int y) {
     const int w = scene_.camera.width, h = scene_.camera.height;
     size_t p = size_t(y) * w + x;
-    if (!pilot_uniform_[p]) return true;
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-            int nx = x + dx, ny = y + dy;
-            if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-            size_t q = size_t(ny) * w + nx;
-            if (!pilot_uniform_[q] || pilot_signature_[q] != pilot_signature_[p]) return true;
+    // The centre, whose record fills the masks and, for now, the image.
+    PathRecord centre = trace_point(x + 0.5, y + 0.5);
+    PixelSum sum;
+    sum.radiance = centre.radiance;
+    sum.rays = centre.rays;
+    if (centre.first.kind >= 0) sum.kinds = uint8_t(1u << centre.first.kind);
+    sum.object = centre.first_object;
+    sum.shadowed = centre.shadowed;
+    sum.reflected = centre.reflected;
+    store(x, y, sum, 1);
+    centre_signature_[p] = centre.signature;
+    // The corners this pixel owns: its top-left one, and on the last column or row
+    // the ones beyond, so that every corner is traced once and counted once.
+    for (int cy = y; cy <= y + (y == h - 1); ++cy)
+        for (int cx = x; cx <= x + (x == w - 1); ++cx) {
+            PathRecord rec = trace_point(cx, cy);
+            CornerSample &c = corners_[size_t(cy) * (w + 1) + cx];
+            for (int k = 0; k < 3; ++k) c.radiance[k] = float(rec.radiance[k]);
+            c.signature = rec.signature;
+            out_.samples[p] += 1;
+            out_.rays[p] += rec.rays;
         }
-    return false;
+}
+
+bool RenderJob::pilot_agrees(int x, int y) const {
+    const size_t w = scene_.camera.width;
+    const uint64_t centre = centre_signature_[size_t(y) * w + x];
+    const size_t top = size_t(y) * (w + 1) + x, bottom = top + w + 1;
+    return corners_[top].signature == centre && corners_[top + 1].signature == centre &&
+           corners_[bottom].signature == centre && corners_[bottom + 1].signature == centre;
+}
+
+bool RenderJob::keep_pilot(int x, int y, Vec3 &value) const {
+    const int w = scene_.camera.width, h = scene_.camera.height;
+    // Step 1: the pixel and its 8 neighbours each saw one path signature. The
+    // neighbours catch features thinner than the pilot's spacing that slip
+    // between this pixel's samples but not theirs.
+    for (int dy = -kDilation; dy <= kDilation; ++dy)
+        for (int dx = -kDilation; dx <= kDilation; ++dx) {
+            int nx = x + dx, ny = y + dy;
+            if (nx >= 0 && ny >= 0 && nx < w && ny < h && !pilot_agrees(nx, ny)) return false;
+        }
+    // Step 2: the quadrature, unless the corners and the centre differ too much.
+    const size_t p = size_t(y) * w + x;
+    const size_t top = size_t(y) * (w + 1) + x, bottom = top + w + 1;
+    const CornerSample *c[4] = {&corners_[top], &corners_[top + 1], &corners_[bottom],
+                                &corners_[bottom + 1]};
+    double v[3];
+    for (int k = 0; k < 3; ++k) {
+        double mid = out_.image[p * 3 + k];
+        double mean = (double(c[0]->radiance[k]) + c[1]->radiance[k] + c[2]->radiance[k] +
+                       c[3]->radiance[k]) /
+                      4.0;
+        v[k] = (mean + 2.0 * mid) / 3.0;
+        if (std::abs(mean - mid) > kSmoothTolerance * v[k] + kSmoothFloor) return false;
+    }
+    value = Vec3{v[0], v[1], v[2]};
+    return true;
 }
 
 }  // namespace tracer

@@ -2,15 +2,25 @@
 // Each pixel is a pure function of the scene, the seed and its coordinates, so
 // the output is bit-identical for any thread count or tile order.
 //
-// Adaptive mode renders in two passes. The pilot pass traces 2 x 2 stratified
-// samples per pixel and records each path's signature (integrator.h). A pixel
-// whose pilot samples agree, in signature and within kPilotContrast in radiance,
-// and whose 8 neighbours agree with it, lies inside one smooth region of a
-// Whitted image: its pilot mean is kept. (The contrast test catches smooth but
-// steep regions, such as a plane near its horizon.) Every other
-// pixel, at an edge, a shadow boundary or a reflected edge, gets the full spp.
-// The decision reads only the finished pilot pass, so it too is independent of
-// threads.
+// Adaptive mode renders in two passes (Whitted's own adaptive supersampling,
+// 1980, with path signatures in place of colour differences).
+//
+// Step 1, the pilot, traces one sample at every pixel corner (a corner is
+// shared by four pixels) and one at every pixel centre, each at its exact point,
+// without jitter, and records each path's signature (integrator.h).
+// Step 2 keeps a pixel at the pilot when its five samples share one signature,
+// and so do those of each of its 8 neighbours: they then saw the same surfaces
+// and the same lights at every bounce, so the radiance is smooth over the pixel
+// (any straight edge through the pixel would separate its corners), and the
+// neighbours catch thin features that pass between its samples. Its value is
+// the quadrature (corner mean + 2 x centre) / 3, exact for the quadratic part
+// of the radiance. The difference between the
+// corners' mean and the centre estimates the error of that rule's parts; where
+// it exceeds kSmoothTolerance the region is smooth but steep (a plane near its
+// horizon) and the pixel is refined too. Every other pixel, at an edge, a
+// shadow boundary or a reflected edge, gets the full spp of stratified
+// jittered samples: exactly the samples a plain render traces there.
+// The decision reads only the finished pilot, so it too is independent of threads.
 #pragma once
 
 #include <atomic>
@@ -38,13 +48,22 @@ struct RenderOutput {
 // at most a timeout so the caller can poll for progress and cancellation.
 class RenderJob {
   public:
-    static constexpr int kTileSize = 16;    // pixels; small enough to balance 2..64 cores
-    static constexpr int kPilotStrata = 2;  // adaptive pilot: 2 x 2 samples per pixel
-    // Largest spread of the pilot samples, relative to their mean, of a pixel kept
-    // at the pilot: 1% keeps the pilot mean's error far under a Delta E of 0.1.
-    static constexpr double kPilotContrast = 0.01;
-    // Radiance below which spreads are ignored: invisible after 8-bit sRGB encoding.
-    static constexpr double kPilotFloor = 1e-4;
+    static constexpr int kTileSize = 16;  // pixels; small enough to balance 2..64 cores
+    // Largest difference between a pixel's corner mean and its centre, relative
+    // to the pixel's value, of a pixel kept at the pilot. The kept quadrature
+    // cancels the second-order term that this difference measures, so its own
+    // error is a small fraction of it: 0.2% keeps it far under a Delta E of 0.01.
+    static constexpr double kSmoothTolerance = 0.002;
+    // Radiance below which differences are ignored: invisible after 8-bit sRGB encoding.
+    static constexpr double kSmoothFloor = 1e-4;
+    // Neighbours (this many pixels away) whose pilots must agree too. 1 (3 x 3)
+    // roughly doubles the refined pixels against 0 and leaves Delta E mean as it
+    // was, but catches thin features: on the showcase bench scene at 256 spp the
+    // worst pixel's Delta E falls from 10.4 to 3.8 (the 4-neighbour cross costs
+    // about as much as 3 x 3).
+    static constexpr int kDilation = 1;
+    // The fewest strata per axis at which the pilot (about 2 samples per pixel) pays.
+    static constexpr int kAdaptiveMinStrata = 2;
 
     RenderJob(Scene scene, int threads);
     ~RenderJob();
@@ -67,18 +86,23 @@ class RenderJob {
         uint32_t shadowed = 0;
         bool reflected = false;
         int object = -1;
-        bool uniform = true;  // every sample had the same signature
-        uint64_t signature = 0;
         int64_t rays = 0;
-        Vec3 lo{kInfinity, kInfinity, kInfinity}, hi{-kInfinity, -kInfinity, -kInfinity};
+    };
+    // One pilot sample at a pixel corner.
+    struct CornerSample {
+        float radiance[3];
+        uint64_t signature;
     };
 
     void drive();
     void run_pass(const std::function<void(int, int)> &pixel);
     void for_tile(int tile, const std::function<void(int, int)> &pixel);
-    PixelSum trace_pixel(int x, int y, int strata, uint64_t stream) const;
+    PixelSum trace_pixel(int x, int y, int strata) const;
+    PathRecord trace_point(double fx, double fy) const;
     void store(int x, int y, const PixelSum &sum, int samples);
-    bool needs_refinement(int x, int y) const;
+    void trace_pilot(int x, int y);
+    bool pilot_agrees(int x, int y) const;
+    bool keep_pilot(int x, int y, Vec3 &value) const;
 
     Scene scene_;
     int threads_;
@@ -86,8 +110,8 @@ class RenderJob {
     int n_;  // strata per axis: spp = n * n
     int passes_;
     RenderOutput out_;
-    std::vector<uint8_t> pilot_uniform_;
-    std::vector<uint64_t> pilot_signature_;
+    std::vector<CornerSample> corners_;       // (W + 1) x (H + 1), row-major
+    std::vector<uint64_t> centre_signature_;  // W x H
     std::thread driver_;
     std::atomic<int> tiles_done_{0};
     std::atomic<bool> finished_{false};
