@@ -17,7 +17,8 @@ add_library(tracer_core STATIC
   tracer/src/scene.cpp
   tracer/src/integrator.cpp
   tracer/src/queries.cpp
-  tracer/src/render.cpp)
+  tracer/src/render.cpp
+  tracer/src/shape.cpp)
 set_target_properties(tracer_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(Threads REQUIRED)
 target_link_libraries(tracer_core PUBLIC Threads::Threads)

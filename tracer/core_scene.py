@@ -24,6 +24,10 @@ from .scene import (
 _AXES = {"x": 0, "y": 1, "z": 2}
 
 
+# How the core picks a primitive's intersection test: by kind in flat arrays (the
+# renderer), or through virtual calls on Shape objects (only to measure the cost).
+DISPATCHES = ("kind", "virtual")
+
 def _rows(rows: list[list[float]], cols: int) -> np.ndarray:
     return np.ascontiguousarray(np.asarray(rows, dtype=np.float64).reshape(-1, cols))
 
@@ -40,14 +44,21 @@ def build_core_scene(
     numerics: str = "robust",
     adaptive: bool = False,
     specialise: bool = True,
+    dispatch: str = "kind",
 ) -> _core.Scene:
     """The core's copy of `scene`, rendered at `spp` (default: the scene's) with `seed`.
 
     `numerics` (see `tracer.numerics.NUMERICS`) picks the robust algorithms or one
     of the textbook ones the hard-case suite compares them with; `adaptive` takes
     the full spp only where a pilot at pixel corners and centres finds an edge (render.h);
-    `specialise` lets `tracer.plan` drop work the scene cannot need.
+    `specialise` lets `tracer.plan` drop work the scene cannot need; `dispatch`
+    "virtual" intersects through virtual calls instead of by kind (shape.h), to
+    measure the difference.
     """
+    if dispatch not in DISPATCHES:
+        raise ValueError(f"dispatch must be one of {', '.join(DISPATCHES)}, got {dispatch!r}")
+    if dispatch == "virtual" and (numerics != "robust" or tuple(faults)):
+        raise ValueError("dispatch 'virtual' supports the robust numerics without faults only")
     tutorial, offset = numerics_flags(numerics)
     mat_index = {name: i for i, name in enumerate(scene.materials)}
     prims: dict[type, list] = {k: [] for k in (Sphere, Plane, InfiniteCylinder, FiniteCylinder)}
@@ -117,9 +128,10 @@ def build_core_scene(
                     seed,
                     adaptive,
                     make_plan(scene, specialise).shadow_rays,
+                    dispatch == "virtual",
                 ]
             ],
-            9,
+            10,
         ),
         core_faults(faults),
     )

@@ -76,6 +76,7 @@ def render(
     numerics: str = "robust",
     adaptive: bool = False,
     specialise: bool = True,
+    dispatch: str = "kind",
 ) -> RenderResult:
     """Render `scene` with the tracer.
 
@@ -91,6 +92,8 @@ def render(
         where the pixel and its neighbours saw one surface and light set, and the
         full spp only elsewhere (edges, shadow boundaries, steep gradients).
     specialise : drop work the scene cannot need (`tracer.plan`); off only to measure it.
+    dispatch : "kind" (default) or "virtual": intersection through virtual calls on
+        one object per primitive, the same image, only to measure what it costs.
 
     A KeyboardInterrupt stops the workers within one tile and is re-raised.
 
@@ -110,6 +113,7 @@ def render(
         numerics=numerics,
         adaptive=adaptive,
         specialise=specialise,
+        dispatch=dispatch,
     )
     job = _core.RenderJob(core, threads or 0)
     start = time.perf_counter()

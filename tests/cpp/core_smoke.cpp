@@ -109,6 +109,16 @@ int main() {
         if (one.size() != three.size() || std::memcmp(one.data(), three.data(), one.size() * 4))
             ++failures, std::puts("adaptive: thread counts disagree");
     }
+    // Virtual dispatch (shape.h) gives the same image as dispatch by kind.
+    {
+        Scene s = make_scene({});
+        std::vector<float> kind, virt;
+        render(s, 2, kind);
+        s.settings.virtual_dispatch = true;
+        if (!render(s, 2, virt) || virt.size() != kind.size() ||
+            std::memcmp(kind.data(), virt.data(), kind.size() * 4))
+            ++failures, std::puts("virtual dispatch differs");
+    }
     // A job destroyed mid-render must stop and join its workers cleanly.
     {
         Scene s = make_scene({});

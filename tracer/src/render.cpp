@@ -4,10 +4,12 @@
 #include <cmath>
 
 #include "sampler.h"
+#include "shape.h"
 
 namespace tracer {
 
 RenderJob::RenderJob(Scene scene, int threads) : scene_(std::move(scene)) {
+    if (scene_.settings.virtual_dispatch) scene_.shapes = make_shapes(scene_);
     int w = scene_.camera.width, h = scene_.camera.height;
     threads_ = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
     tiles_x_ = (w + kTileSize - 1) / kTileSize;

@@ -1,5 +1,6 @@
 #include "scene.h"
 
+#include "shape.h"
 #include "tutorial.h"
 
 namespace tracer {
@@ -32,6 +33,15 @@ bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hi
                       PrimRef skip) const {
     bool found = false;
     double t;
+    if (!shapes.empty()) {
+        // Object-oriented dispatch: one virtual call per primitive (shape.h).
+        PrimRef h;
+        for (const auto &shape : shapes)
+            if (shape->intersect(*this, ray, range, skip, t, h))
+                range.hi = t, hit = h, found = true;
+        if (found) t_hit = range.hi;
+        return found;
+    }
     // Each kind's array in turn; `range.hi` shrinks to the nearest hit so far.
     for (int i = 0; i < int(spheres.size()); ++i)
         if (!skip.is(kSphere, i) && hit_sphere(*this, i, ray, range, t))
@@ -56,6 +66,11 @@ bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hi
 }
 
 bool Scene::occluded(const Ray &ray, Interval range, PrimRef skip) const {
+    if (!shapes.empty()) {
+        for (const auto &shape : shapes)
+            if (shape->occluded(*this, ray, range, skip)) return true;
+        return false;
+    }
     double t;
     int ignore = faults.shadow_ignores_kind;
     if (ignore != kSphere)

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "bvh.h"
@@ -38,8 +39,9 @@ struct Settings {
     Vec3 background;
     bool inverse_square = true;
     uint64_t seed = 0;
-    bool adaptive = false;    // spp only where a pilot pass finds pixels that differ
-    bool shadow_rays = true;  // false only where no surface can occlude a light (plan.py)
+    bool adaptive = false;          // spp only where a pilot pass finds pixels that differ
+    bool shadow_rays = true;        // false only where no surface can occlude a light (plan.py)
+    bool virtual_dispatch = false;  // intersect through Shape objects (shape.h), to measure it
 };
 
 // Which primitive a hit is on: its kind, its index within that kind's array and,
@@ -72,6 +74,8 @@ struct PrimInfo {
     int object;  // index of the scene object (a mesh's triangles share one)
 };
 
+class Shape;
+
 struct Scene {
     std::vector<Sphere> spheres;
     std::vector<Plane> planes;
@@ -88,6 +92,8 @@ struct Scene {
     Camera camera;
     Settings settings;
     Faults faults;
+    // With settings.virtual_dispatch, the primitives again as Shape objects (shape.h).
+    std::vector<std::shared_ptr<const Shape>> shapes;
 
     PrimInfo info_of(PrimRef ref) const {
         if (ref.kind == kTriangle || ref.kind == kMesh) {

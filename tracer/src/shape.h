@@ -1,0 +1,33 @@
+// Object-oriented dispatch, kept only to measure what the tutorial says it costs:
+// each primitive a heap object behind an abstract Shape with virtual intersection
+// tests, the scene a list of pointers to them. Scene::intersect and
+// Scene::occluded loop over this list instead of the flat per-kind arrays when
+// Settings::virtual_dispatch is set (the benchmark's comparison); normals and
+// projections, computed once per hit rather than once per primitive and ray,
+// stay dispatched by kind. Robust numerics only, and no planted faults.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "scene.h"
+
+namespace tracer {
+
+class Shape {
+  public:
+    virtual ~Shape() = default;
+    // Nearest hit in range, not on `skip`: t and the primitive it is on.
+    virtual bool intersect(const Scene &scene, const Ray &ray, Interval range, PrimRef skip,
+                           double &t, PrimRef &hit) const = 0;
+    // Any hit in range, not on `skip`.
+    virtual bool occluded(const Scene &scene, const Ray &ray, Interval range,
+                          PrimRef skip) const = 0;
+};
+
+// One Shape per analytic primitive and one for all triangles (their BVH), in the
+// order of the kind loops, so both dispatches visit primitives in the same order
+// and give the same image.
+std::vector<std::shared_ptr<const Shape>> make_shapes(const Scene &scene);
+
+}  // namespace tracer
