@@ -37,8 +37,16 @@ MITSUBA_SAMPLERS = ("independent", "stratified", "multijitter")
 REPEATS = 3
 # Target errors of the equal-error speed-up: near-converged, and the default gate.
 TARGET_ERRORS = (0.005, 0.05)
-# spp of the whole-process and thread-scaling runs.
+# spp of the whole-process, thread-scaling and dispatch runs.
 PROCESS_SPP = 16
+# Suite scenes on which a specialisation applies, each timed with it on and off
+# (`tracer.plan`): the lone objects that need no shadow rays.
+SPECIALISATION_SCENES = {
+    "no shadow rays (lone sphere)": "sphere-one-light.toml",
+    "no shadow rays (lone plane)": "plane-floor.toml",
+    "no shadow rays (lone infinite cylinder)": "cylinder-y.toml",
+}
+SPECIALISATION_SPP = 256
 
 
 @dataclass(frozen=True)
@@ -73,6 +81,8 @@ class SceneBench:
     runs: list[Run] = field(default_factory=list)
     process_seconds: dict[str, float] = field(default_factory=dict)
     thread_seconds: dict[str, float] = field(default_factory=dict)
+    dispatch_seconds: dict[str, float] = field(default_factory=dict)
+    numerics: dict[str, dict[str, float]] = field(default_factory=dict)
     reference_seconds: float = 0.0
 
 
@@ -198,6 +208,71 @@ def _path_runs(scene, reference, spps, pixels) -> list[Run]:
     return runs
 
 
+def interleaved_medians(
+    renders: dict[str, Callable[[], object]], repeats: int = REPEATS
+) -> dict[str, float]:
+    """Median seconds of each render, after one warm-up each, the renders taking
+    turns so that a slow spell of a shared machine falls on all of them alike."""
+    for render in renders.values():
+        render()
+    times: dict[str, list[float]] = {name: [] for name in renders}
+    for _ in range(repeats):
+        for name, render in renders.items():
+            start = time.perf_counter()
+            render()
+            times[name].append(time.perf_counter() - start)
+    return {name: statistics.median(t) for name, t in times.items()}
+
+
+def dispatch_seconds(scene: tracer.Scene, spp: int = PROCESS_SPP) -> dict[str, float]:
+    """The tutorial's claim: dispatch by kind against virtual calls, same image."""
+    return interleaved_medians(
+        {d: lambda d=d: tracer.render(scene, spp=spp, dispatch=d) for d in ("kind", "virtual")}
+    )
+
+
+def numerics_runs(scene: tracer.Scene, reference: np.ndarray, spp: int = PROCESS_SPP) -> dict:
+    """The precision choice: robust double against the tutorial's float32 algorithms."""
+    seconds = interleaved_medians(
+        {n: lambda n=n: tracer.render(scene, spp=spp, numerics=n) for n in ("robust", "tutorial")}
+    )
+    out = {}
+    for name, secs in seconds.items():
+        de, p99, _ = _errors(tracer.render(scene, spp=spp, numerics=name).image, reference)
+        out[name] = {"seconds": secs, "delta_e_mean": de, "delta_e_p99": p99}
+    return out
+
+
+def specialisation_runs(spp: int = SPECIALISATION_SPP) -> list[dict]:
+    """What each specialisation buys: seconds with it and without, and whether the
+    image stayed the same bytes (it must)."""
+    rows = []
+    for name, file in SPECIALISATION_SCENES.items():
+        scene = tracer.load_scene(BENCH_SCENES.parent / file)
+        seconds = interleaved_medians(
+            {
+                on: lambda on=on, s=scene: tracer.render(s, spp=spp, specialise=on)
+                for on in (True, False)
+            }
+        )
+        on = tracer.render(scene, spp=spp, specialise=True)
+        off = tracer.render(scene, spp=spp, specialise=False)
+        rows.append(
+            {
+                "name": name,
+                "scene": file,
+                "spp": spp,
+                "seconds_on": seconds[True],
+                "seconds_off": seconds[False],
+                "rays_on": on.rays,
+                "rays_off": off.rays,
+                "speedup": seconds[False] / seconds[True],
+                "same_image": on.image.tobytes() == off.image.tobytes(),
+            }
+        )
+    return rows
+
+
 def whole_process_seconds(scene_path: Path, renderer: str, spp: int = PROCESS_SPP) -> float:
     """Wall time of `tracer render` as a fresh process (imports and JIT included)."""
     out = Path(f"/tmp/tracer-bench-{renderer}.npy")
@@ -257,6 +332,9 @@ def derived(bench: SceneBench) -> dict:
     ts = bench.thread_seconds
     if ts.get("1") and ts.get("all"):
         out["thread_scaling"] = ts["1"] / ts["all"]
+    ds = bench.dispatch_seconds
+    if ds.get("kind") and ds.get("virtual"):
+        out["virtual_over_kind"] = ds["virtual"] / ds["kind"]
     return out
 
 
@@ -283,6 +361,9 @@ def bench_scene(
     for label, threads in (("1", 1), ("all", None)):
         timed = _timed(lambda t=threads: tracer.render(scene, spp=PROCESS_SPP, threads=t))
         bench.thread_seconds[label] = statistics.median(timed.times)
+    log(f"{path.name}: dispatch by kind against virtual calls; double against float32")
+    bench.dispatch_seconds = dispatch_seconds(scene)
+    bench.numerics = numerics_runs(scene, reference)
     return bench
 
 
@@ -298,5 +379,7 @@ def bench_record_scene(bench: SceneBench) -> dict:
         "runs": runs,
         "process_seconds": bench.process_seconds,
         "thread_seconds": bench.thread_seconds,
+        "dispatch_seconds": bench.dispatch_seconds,
+        "numerics": bench.numerics,
         "derived": derived(bench),
     }

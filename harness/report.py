@@ -179,6 +179,7 @@ def build_report(
         delta_e_scale_max=DELTA_E_SCALE_MAX,
         ssim_scale_min=SSIM_SCALE_MIN,
         bench=_bench_plots(bench),
+        bench_specialisations=(bench or {}).get("bench", {}).get("specialisations", []),
         hard_cases=hard_cases,
     )
 

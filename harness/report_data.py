@@ -70,4 +70,5 @@ class Report:
     delta_e_scale_max: float
     ssim_scale_min: float
     bench: list[dict] = field(default_factory=list)  # speed-against-error plots (SVG)
+    bench_specialisations: list[dict] = field(default_factory=list)  # on/off timings
     hard_cases: dict | None = None  # the hard-case table (harness.hardcases JSON)

@@ -7,7 +7,15 @@ from collections.abc import Sequence
 from datetime import UTC, datetime
 from pathlib import Path
 
-from ..bench import BENCH_SCENES, SPPS, TARGET_ERRORS, bench_record_scene, bench_scene
+from ..bench import (
+    BENCH_SCENES,
+    SPPS,
+    TARGET_ERRORS,
+    bench_record_scene,
+    bench_scene,
+    specialisation_runs,
+)
+from ..cpu_steal import cpu_ticks, steal_fraction
 from ..errors import UsageError
 from ..plots import time_error_svg
 from ..results import SCHEMA, SCHEMA_VERSION, environment, finite_json, write_json
@@ -32,14 +40,70 @@ def _print_scene(record: dict) -> None:
         print(f"  equal-error speed-up at dE {target}: {text}")
     if "thread_scaling" in d:
         print(f"  thread scaling (1 vs all cores): x{d['thread_scaling']:.2f}")
+    if "virtual_over_kind" in d:
+        ds = record["dispatch_seconds"]
+        print(
+            f"  dispatch at 16 spp: by kind {ds['kind']:.3f} s, virtual {ds['virtual']:.3f} s"
+            f" (virtual/kind x{d['virtual_over_kind']:.3f})"
+        )
+    for name, n in record.get("numerics", {}).items():
+        print(
+            f"  numerics {name:8s} at 16 spp: {n['seconds']:.3f} s,"
+            f" dE mean {n['delta_e_mean']:.4f}, p99 {n['delta_e_p99']:.3f}"
+        )
     p = record["process_seconds"]
     print(f"  whole process at 16 spp: tracer {p['tracer']:.2f} s, Mitsuba {p['mitsuba']:.2f} s")
 
 
+def _print_specialisations(rows: list[dict]) -> None:
+    print("\nspecialisations (tracer.plan), each on and off in the same run:")
+    for r in rows:
+        same = "same image" if r["same_image"] else "IMAGE DIFFERS"
+        print(
+            f"  {r['name']:40s} {r['scene']:22s} on {r['seconds_on']:.3f} s, off"
+            f" {r['seconds_off']:.3f} s: x{r['speedup']:.2f}, rays {r['rays_on']:,} vs"
+            f" {r['rays_off']:,}, {same}"
+        )
+
+
+def _headlines(scene: dict) -> list[tuple[str, str]]:
+    """The figures a reader of the report wants beside a scene's plot."""
+    d = scene["derived"]
+    rows = [
+        (f"throughput at {spp} spp, tracer / Mitsuba stratified", f"x{t['ratio']:.2f}")
+        for spp, t in d["throughput"].items()
+    ]
+    for target, e in d["equal_error"].items():
+        s = e["speedup"]
+        rows.append(
+            (
+                f"equal-error speed-up at Delta E {target}",
+                f"x{s:.1f} ({e['fastest_tracer']} vs {e['fastest_mitsuba']})"
+                if s
+                else "not reached",
+            )
+        )
+    if "thread_scaling" in d:
+        rows.append(("thread scaling, 1 core to all", f"x{d['thread_scaling']:.2f}"))
+    if "virtual_over_kind" in d:
+        rows.append(
+            ("virtual dispatch / dispatch by kind (time)", f"x{d['virtual_over_kind']:.3f}")
+        )
+    for name, n in scene.get("numerics", {}).items():
+        rows.append(
+            (f"numerics {name}, 16 spp", f"{n['seconds']:.3f} s, Delta E {n['delta_e_mean']:.4f}")
+        )
+    return rows
+
+
 def bench_plots(record: dict) -> list[dict]:
-    """Inline SVG time-against-error plots, one per scene, for the report."""
+    """Per scene: an inline SVG time-against-error plot and its headline figures."""
     return [
-        {"title": s["title"], "svg": time_error_svg(s["title"], s["runs"], TARGET_ERRORS)}
+        {
+            "title": s["title"],
+            "svg": time_error_svg(s["title"], s["runs"], TARGET_ERRORS),
+            "headlines": _headlines(s),
+        }
         for s in record["bench"]["scenes"]
     ]
 
@@ -56,10 +120,16 @@ def run_bench(
         if not p.is_file():
             raise UsageError(f"{p}: no such scene file")
     start = time.perf_counter()
+    ticks = cpu_ticks()
     records = []
     for p in paths:
         records.append(bench_record_scene(bench_scene(p, spps)))
         _print_scene(records[-1])
+    specialisations = specialisation_runs()
+    _print_specialisations(specialisations)
+    steal = steal_fraction(ticks)
+    if steal is not None:
+        print(f"CPU time taken by the host during the bench (steal): {steal:.0%}")
     variant = None
     try:
         from reference import choose_variant
@@ -70,15 +140,22 @@ def run_bench(
         mitsuba_version = mitsuba.__version__
     except ImportError:
         mitsuba_version = None
+    environment_record = environment(mitsuba_version, variant)
+    environment_record["machine"]["cpu_steal"] = steal
     record = {
         "schema": SCHEMA,
         "schema_version": SCHEMA_VERSION,
         "kind": "bench",
         "created": datetime.now(UTC).isoformat(timespec="seconds"),
-        "environment": environment(mitsuba_version, variant),
+        "environment": environment_record,
         "faults": [],
         "seconds": time.perf_counter() - start,
-        "bench": {"spps": list(spps), "targets": list(TARGET_ERRORS), "scenes": records},
+        "bench": {
+            "spps": list(spps),
+            "targets": list(TARGET_ERRORS),
+            "scenes": records,
+            "specialisations": specialisations,
+        },
     }
     record = finite_json(record)
     if json_path:

@@ -1,0 +1,93 @@
+"""The benchmark's arithmetic, on made-up runs: no renderer needed."""
+
+from __future__ import annotations
+
+import pytest
+
+from harness.bench import Run, SceneBench, derived, interleaved_medians, time_to_error
+from harness.commands.bench import bench_plots
+from harness.cpu_steal import CpuTicks, steal_fraction
+from harness.report import build_report, render_html
+
+from .report_fixture import synthetic_suite
+
+
+def run(renderer: str, spp: int, seconds: float, error: float, rays: int = 0) -> Run:
+    return Run(renderer, spp, spp, seconds, (seconds,), None, error, error * 10, 0.99, rays, 100)
+
+
+def power_law(renderer: str, seconds_per_spp: float, error_at_1: float) -> list[Run]:
+    # Error falling as spp^-0.75 while time grows linearly: a straight line in log-log.
+    return [
+        run(renderer, spp, seconds_per_spp * spp, error_at_1 * spp**-0.75, 1000 * spp)
+        for spp in (1, 4, 16, 64, 256)
+    ]
+
+
+def test_time_to_error_interpolates_on_the_log_log_curve():
+    runs = power_law("tracer", 0.01, 0.5)
+    target = 0.5 * 10**-0.75  # reached at exactly 10 spp
+    assert time_to_error(runs, target) == pytest.approx(0.1, rel=1e-9)
+    assert time_to_error(runs, 1e-9) is None  # never reached
+    assert time_to_error(runs, 1.0) == pytest.approx(0.01)  # the cheapest run already does
+
+
+def test_derived_ratios_name_the_fastest_configurations():
+    bench = SceneBench("s.toml", "s", 10, 10, False)
+    bench.runs = (
+        power_law("tracer", 0.01, 0.1)
+        + power_law("tracer-adaptive", 0.002, 0.1)
+        + power_law("mitsuba-stratified", 0.03, 0.1)
+        + power_law("mitsuba-multijitter", 0.02, 0.1)
+    )
+    bench.thread_seconds = {"1": 1.8, "all": 1.0}
+    bench.dispatch_seconds = {"kind": 1.0, "virtual": 1.25}
+    d = derived(bench)
+    assert d["throughput"][16]["ratio"] == pytest.approx(3.0)
+    e = d["equal_error"]["0.005"]
+    assert (e["fastest_tracer"], e["fastest_mitsuba"]) == ("tracer-adaptive", "mitsuba-multijitter")
+    assert e["speedup"] == pytest.approx(10.0)
+    assert d["thread_scaling"] == pytest.approx(1.8)
+    assert d["virtual_over_kind"] == pytest.approx(1.25)
+
+
+def test_interleaved_medians_warm_up_then_alternate():
+    calls: list[str] = []
+    medians = interleaved_medians(
+        {"a": lambda: calls.append("a"), "b": lambda: calls.append("b")}, 3
+    )
+    assert calls == ["a", "b"] * 4
+    assert set(medians) == {"a", "b"} and all(v >= 0 for v in medians.values())
+
+
+def test_steal_fraction_is_the_stolen_share_of_the_ticks_between_readings():
+    assert steal_fraction(CpuTicks(1000, 100), CpuTicks(1400, 200)) == pytest.approx(0.25)
+    assert steal_fraction(None, CpuTicks(1, 0)) is None
+    assert steal_fraction(CpuTicks(5, 0), CpuTicks(5, 0)) is None
+
+
+def test_report_shows_headlines_and_specialisations(tmp_path):
+    bench = SceneBench("s.toml", "Made-up <scene>", 10, 10, False)
+    bench.runs = power_law("tracer", 0.01, 0.5) + power_law("mitsuba-stratified", 0.03, 0.5)
+    bench.dispatch_seconds = {"kind": 1.0, "virtual": 1.1}
+    scene = {"title": bench.title, "runs": [r.__dict__ for r in bench.runs]}
+    scene["derived"] = derived(bench)
+    special = {
+        "name": "no shadow rays (lone sphere)",
+        "scene": "sphere-one-light.toml",
+        "spp": 16,
+        "seconds_on": 0.1,
+        "seconds_off": 0.2,
+        "rays_on": 10,
+        "rays_off": 20,
+        "speedup": 2.0,
+        "same_image": True,
+    }
+    record = {"bench": {"scenes": [scene], "specialisations": [special]}}
+    headlines = dict(bench_plots(record)[0]["headlines"])
+    assert headlines["throughput at 16 spp, tracer / Mitsuba stratified"] == "x3.00"
+    assert headlines["virtual dispatch / dispatch by kind (time)"] == "x1.100"
+    suite, conform = synthetic_suite()
+    html = render_html(build_report(suite, conform, tmp_path, bench=record))
+    assert "What each specialisation buys" in html and "no shadow rays (lone sphere)" in html
+    assert "Made-up &lt;scene&gt;" in html
