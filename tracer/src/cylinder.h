@@ -80,6 +80,9 @@ struct FiniteCylinder {
     }
 
     bool intersect_part(const Ray &ray, Interval range, double &t_hit, int &part) const {
+        // Step 0: rays passing clearly beside the bounding sphere miss, with no
+        // frame change and no division by the axis components.
+        if (clearly_misses_bounds(ray, range)) return false;
         // Step 1: the ray in the cylinder's frame.
         Vec3 o = ray.o - p0;
         double ou = dot(o, e1), ov = dot(o, e2), ow = dot(o, axis);
@@ -109,6 +112,18 @@ struct FiniteCylinder {
             }
         }
         return found;
+    }
+
+    // Whether the ray stays beyond twice the radius of the bounding sphere (centre
+    // mid-axis, radius^2 = radius^2 + height^2 / 4), or starts beyond it and moves
+    // away: the factor 2 leaves room for any rounding of the cylinder's own test.
+    bool clearly_misses_bounds(const Ray &ray, Interval range) const {
+        Vec3 f = ray.o - (p0 + axis * (0.5 * height));
+        double bound2 = 4.0 * (radius * radius + 0.25 * height * height);
+        double b = dot(f, ray.d);
+        if (dot(f, f) > bound2 && b > 0.0 && range.lo >= 0.0) return true;
+        Vec3 g = f - ray.d * (b / dot(ray.d, ray.d));
+        return dot(g, g) > bound2;
     }
 
     Vec3 normal(Vec3 p, int part) const {

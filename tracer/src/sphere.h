@@ -6,6 +6,9 @@
 
 namespace tracer {
 
+// (1 + 1e-6)^2: l^2 beyond r^2 times this is a miss whatever the rounding of l.
+constexpr double kMissMargin = 1.000002;
+
 struct Sphere {
     Vec3 center;
     double radius;
@@ -22,7 +25,12 @@ struct Sphere {
         if (c > 0.0 && b > 0.0 && range.lo >= 0.0) return false;
         // Step 3: discriminant from the ray's closest approach l (Hearn and Baker),
         // which keeps its precision for far and tiny spheres where b^2 - a c does not.
-        double l = length(f - ray.d * (b / a));
+        Vec3 g = f - ray.d * (b / a);
+        double l2 = dot(g, g);
+        // Passing clearly outside (l > r by a margin that rounding cannot bridge)
+        // is a miss before any square root: the disc below would be negative.
+        if (l2 > radius * radius * kMissMargin) return false;
+        double l = std::sqrt(l2);
         double disc = a * (radius - l) * (radius + l);
         double t0, t1;
         if (!solve_quadratic(a, b, c, disc, t0, t1)) return false;
