@@ -1,5 +1,5 @@
 """Adaptive sampling (render.h): a corner-and-centre pilot, kept where it is smooth,
-the full stratified spp everywhere else."""
+verified beside disagreeing neighbours, the full stratified spp everywhere else."""
 
 from functools import cache
 from pathlib import Path
@@ -10,6 +10,7 @@ import tracer
 
 SCENE = Path(__file__).parents[2] / "scenes" / "tutorial-showcase.toml"
 SPP = 64
+VERIFY = (8 // 2) ** 2  # (n / kVerifyDivisor)^2 samples check a pixel beside an edge
 
 
 @cache
@@ -23,9 +24,23 @@ def renders():
     )
 
 
+def pilot_samples(h: int, w: int) -> np.ndarray:
+    # Every pixel traces its centre and owns its top-left corner; the last column
+    # and row own the corners beyond them too.
+    owned = np.ones((h, w), np.int32)
+    owned[:, -1] += 1
+    owned[-1, :] += 1
+    owned[-1, -1] += 1
+    return 1 + owned
+
+
+def extra(result) -> np.ndarray:
+    """Samples a pixel traced beyond the pilot: 0, VERIFY, SPP or VERIFY + SPP."""
+    return result.samples - pilot_samples(*result.samples.shape)
+
+
 def refined(result) -> np.ndarray:
-    # A kept pixel traced its centre and the 1 to 4 corners it owns; a refined one spp more.
-    return result.samples > 5
+    return extra(result) >= SPP
 
 
 def test_is_bit_identical_across_thread_counts():
@@ -41,9 +56,9 @@ def test_counts_every_pilot_sample_once_and_saves_samples():
     scene, adaptive, _, _ = renders()
     w, h = scene.camera.width, scene.camera.height
     pilot = w * h + (w + 1) * (h + 1)  # every centre and every corner
-    assert int(adaptive.samples.sum()) == pilot + int(refined(adaptive).sum()) * SPP
-    assert set(np.unique(adaptive.samples)) <= {2, 3, 5, 2 + SPP, 3 + SPP, 5 + SPP}
-    assert 2 < adaptive.mean_spp < SPP / 2
+    assert int(pilot_samples(h, w).sum()) == pilot
+    assert set(np.unique(extra(adaptive))) == {0, VERIFY, SPP, VERIFY + SPP}
+    assert 2 < adaptive.mean_spp < SPP / 4
 
 
 def test_refined_pixels_are_the_plain_render_s():
@@ -54,8 +69,10 @@ def test_refined_pixels_are_the_plain_render_s():
 
 
 def test_kept_pixels_match_a_denser_render():
+    # Those kept outright and those kept after verification alike.
     _, adaptive, _, dense = renders()
     kept = ~refined(adaptive)
+    assert (extra(adaptive)[kept] == VERIFY).any()
     diff = np.abs(adaptive.image[kept] - dense.image[kept]).max(axis=1)
     rel = diff / (dense.image[kept].max(axis=1) + 1e-3)
     # The quadrature is nearly exact where the pilot holds; the 256-spp render

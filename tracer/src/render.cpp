@@ -54,7 +54,7 @@ bool RenderJob::wait(double timeout_seconds) {
 void RenderJob::drive() {
     const int full = n_ * n_;
     if (passes_ == 1) {
-        run_pass([&](int x, int y) { store(x, y, trace_pixel(x, y, n_), full); });
+        run_pass([&](int x, int y) { store(x, y, trace_pixel(x, y, n_, 0), full); });
         return;
     }
     const size_t w = scene_.camera.width, h = scene_.camera.height;
@@ -63,14 +63,26 @@ void RenderJob::drive() {
     // Step 1: the pilot, every corner and every centre.
     run_pass([&](int x, int y) { trace_pilot(x, y); });
     if (cancelled_) return;
-    // Step 2: the pilot's quadrature where it holds, else the full spp.
+    // Step 2: the pilot's quadrature where it holds, else the full spp. A pixel
+    // that agrees with itself but not with a neighbour is first verified with
+    // fewer jittered samples: only if one of them sees another path does it
+    // take the full spp.
+    const int verify = std::max(1, n_ / kVerifyDivisor);
     run_pass([&](int x, int y) {
         Vec3 value;
         size_t p = size_t(y) * w + x;
-        if (keep_pilot(x, y, value)) {
+        Pilot verdict = judge_pilot(x, y, value);
+        if (verdict == Pilot::kVerify) {
+            PixelSum check = trace_pixel(x, y, verify, kVerifyStream);
+            out_.samples[p] += verify * verify;
+            out_.rays[p] += check.rays;
+            bool same = check.uniform && check.signature == centre_signature_[p];
+            verdict = same ? Pilot::kKeep : Pilot::kRefine;
+        }
+        if (verdict == Pilot::kKeep) {
             for (int c = 0; c < 3; ++c) out_.image[p * 3 + c] = float(value[c]);
         } else {
-            store(x, y, trace_pixel(x, y, n_), full);
+            store(x, y, trace_pixel(x, y, n_, 0), full);
         }
     });
 }
@@ -105,7 +117,7 @@ PathRecord RenderJob::trace_point(double fx, double fy) const {
     return trace_path(scene_, scene_.camera.generate(fx + shift, fy));
 }
 
-RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata) const {
+RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t stream) const {
     const uint64_t pixel = uint64_t(y) * scene_.camera.width + x;
     const int central = (strata / 2) * strata + strata / 2;  // stratum nearest the centre
     PixelSum sum;
@@ -113,7 +125,7 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata) const {
     // summed in a fixed order so the result never depends on scheduling.
     for (int s = 0; s < strata * strata; ++s) {
         double u, v;
-        jitter(scene_.settings.seed, pixel, uint64_t(s), u, v);
+        jitter(scene_.settings.seed, pixel, stream + uint64_t(s), u, v);
         PathRecord rec =
             trace_point(x + ((s % strata) + u) / strata, y + ((s / strata) + v) / strata);
         sum.radiance += rec.radiance;
@@ -122,6 +134,8 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata) const {
         if (s == central) sum.object = rec.first_object;
         sum.shadowed |= rec.shadowed;
         sum.reflected = sum.reflected || rec.reflected;
+        if (s == 0) sum.signature = rec.signature;
+        sum.uniform = sum.uniform && rec.signature == sum.signature;
     }
     return sum;
 }
@@ -176,16 +190,10 @@ bool RenderJob::pilot_agrees(int x, int y) const {
            corners_[bottom].signature == centre && corners_[bottom + 1].signature == centre;
 }
 
-bool RenderJob::keep_pilot(int x, int y, Vec3 &value) const {
+RenderJob::Pilot RenderJob::judge_pilot(int x, int y, Vec3 &value) const {
     const int w = scene_.camera.width, h = scene_.camera.height;
-    // Step 1: the pixel and its 8 neighbours each saw one path signature. The
-    // neighbours catch features thinner than the pilot's spacing that slip
-    // between this pixel's samples but not theirs.
-    for (int dy = -kDilation; dy <= kDilation; ++dy)
-        for (int dx = -kDilation; dx <= kDilation; ++dx) {
-            int nx = x + dx, ny = y + dy;
-            if (nx >= 0 && ny >= 0 && nx < w && ny < h && !pilot_agrees(nx, ny)) return false;
-        }
+    // Step 1: the pixel's own five samples saw one path signature.
+    if (!pilot_agrees(x, y)) return Pilot::kRefine;
     // Step 2: the quadrature, unless the corners and the centre differ too much.
     const size_t p = size_t(y) * w + x;
     const size_t top = size_t(y) * (w + 1) + x, bottom = top + w + 1;
@@ -198,10 +206,18 @@ bool RenderJob::keep_pilot(int x, int y, Vec3 &value) const {
                        c[3]->radiance[k]) /
                       4.0;
         v[k] = (mean + 2.0 * mid) / 3.0;
-        if (std::abs(mean - mid) > kSmoothTolerance * v[k] + kSmoothFloor) return false;
+        if (std::abs(mean - mid) > kSmoothTolerance * v[k] + kSmoothFloor) return Pilot::kRefine;
     }
     value = Vec3{v[0], v[1], v[2]};
-    return true;
+    // Step 3: a neighbour whose samples disagree may hold a feature thinner than
+    // the pilot's spacing that slipped between this pixel's samples.
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            int nx = x + dx, ny = y + dy;
+            if (nx >= 0 && ny >= 0 && nx < w && ny < h && !pilot_agrees(nx, ny))
+                return Pilot::kVerify;
+        }
+    return Pilot::kKeep;
 }
 
 }  // namespace tracer

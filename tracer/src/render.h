@@ -8,19 +8,21 @@
 // Step 1, the pilot, traces one sample at every pixel corner (a corner is
 // shared by four pixels) and one at every pixel centre, each at its exact point,
 // without jitter, and records each path's signature (integrator.h).
-// Step 2 keeps a pixel at the pilot when its five samples share one signature,
-// and so do those of each of its 8 neighbours: they then saw the same surfaces
-// and the same lights at every bounce, so the radiance is smooth over the pixel
-// (any straight edge through the pixel would separate its corners), and the
-// neighbours catch thin features that pass between its samples. Its value is
-// the quadrature (corner mean + 2 x centre) / 3, exact for the quadratic part
-// of the radiance. The difference between the
-// corners' mean and the centre estimates the error of that rule's parts; where
-// it exceeds kSmoothTolerance the region is smooth but steep (a plane near its
-// horizon) and the pixel is refined too. Every other pixel, at an edge, a
-// shadow boundary or a reflected edge, gets the full spp of stratified
-// jittered samples: exactly the samples a plain render traces there.
-// The decision reads only the finished pilot, so it too is independent of threads.
+// Step 2 keeps a pixel at the pilot when its five samples share one signature:
+// they then saw the same surfaces and the same lights at every bounce, so the
+// radiance is smooth over the pixel (any straight edge through the pixel would
+// separate its corners). Its value is the quadrature (corner mean + 2 x centre)
+// / 3, exact for the quadratic part of the radiance. The difference between the
+// corner mean and the centre estimates the error of that rule's parts; where it
+// exceeds kSmoothTolerance the region is smooth but steep (a plane near its
+// horizon) and the pixel is refined. A pixel next to one whose samples disagree
+// may hold a feature thinner than the pilot's spacing: it is verified with
+// (n / kVerifyDivisor)^2 jittered samples and refined only if one of them saw
+// another path. Refined pixels, at edges, shadow boundaries and reflected
+// edges, get the full spp of stratified jittered samples: exactly the samples
+// a plain render traces there.
+// The decisions read only the finished pilot and the pixel's own samples, so
+// they too are independent of threads.
 #pragma once
 
 #include <atomic>
@@ -49,6 +51,8 @@ struct RenderOutput {
 class RenderJob {
   public:
     static constexpr int kTileSize = 16;  // pixels; small enough to balance 2..64 cores
+    // Verification samples draw from their own random stream, apart from the full pass's.
+    static constexpr uint64_t kVerifyStream = uint64_t(1) << 40;
     // Largest difference between a pixel's corner mean and its centre, relative
     // to the pixel's value, of a pixel kept at the pilot. The kept quadrature
     // cancels the second-order term that this difference measures, so its own
@@ -56,12 +60,11 @@ class RenderJob {
     static constexpr double kSmoothTolerance = 0.002;
     // Radiance below which differences are ignored: invisible after 8-bit sRGB encoding.
     static constexpr double kSmoothFloor = 1e-4;
-    // Neighbours (this many pixels away) whose pilots must agree too. 1 (3 x 3)
-    // roughly doubles the refined pixels against 0 and leaves Delta E mean as it
-    // was, but catches thin features: on the showcase bench scene at 256 spp the
-    // worst pixel's Delta E falls from 10.4 to 3.8 (the 4-neighbour cross costs
-    // about as much as 3 x 3).
-    static constexpr int kDilation = 1;
+    // A pixel beside a disagreeing neighbour is verified with (n / this)^2 samples.
+    // Measured on the showcase bench scene at 256 spp: keeping such pixels
+    // unchecked leaves a worst pixel of Delta E 10.4, refining them all gives 3.8
+    // at 30 samples per pixel on average, verifying them 3.8 at 19.
+    static constexpr int kVerifyDivisor = 2;
     // The fewest strata per axis at which the pilot (about 2 samples per pixel) pays.
     static constexpr int kAdaptiveMinStrata = 2;
 
@@ -87,7 +90,11 @@ class RenderJob {
         bool reflected = false;
         int object = -1;
         int64_t rays = 0;
+        uint64_t signature = 0;  // of the first sample
+        bool uniform = true;     // every sample had the first one's signature
     };
+    // What the pilot says of a pixel.
+    enum class Pilot { kKeep, kVerify, kRefine };
     // One pilot sample at a pixel corner.
     struct CornerSample {
         float radiance[3];
@@ -97,12 +104,12 @@ class RenderJob {
     void drive();
     void run_pass(const std::function<void(int, int)> &pixel);
     void for_tile(int tile, const std::function<void(int, int)> &pixel);
-    PixelSum trace_pixel(int x, int y, int strata) const;
+    PixelSum trace_pixel(int x, int y, int strata, uint64_t stream) const;
     PathRecord trace_point(double fx, double fy) const;
     void store(int x, int y, const PixelSum &sum, int samples);
     void trace_pilot(int x, int y);
     bool pilot_agrees(int x, int y) const;
-    bool keep_pilot(int x, int y, Vec3 &value) const;
+    Pilot judge_pilot(int x, int y, Vec3 &value) const;
 
     Scene scene_;
     int threads_;
