@@ -109,12 +109,14 @@ def conform_scene(
     refresh: bool = False,
     variant: str | None = None,
     keep_images: bool = False,
+    adaptive: bool = False,
 ) -> SceneResult:
-    """Render `scene` with both renderers and judge it against its gates."""
+    """Render `scene` with both renderers and judge it against its gates; `adaptive`
+    renders the tracer's image in its adaptive mode, judged by the same gates."""
     from reference import cached_reference
 
     faults = tuple(faults)
-    result = tracer.render(scene, spp=spp, seed=SUITE_SEED, faults=faults)
+    result = tracer.render(scene, spp=spp, seed=SUITE_SEED, faults=faults, adaptive=adaptive)
     ref = cached_reference(
         scene, spp=max(reference_spp, spp or scene.render.spp), variant=variant, refresh=refresh
     )

@@ -28,9 +28,16 @@ def _write_failure_images(name: str, images: dict[str, np.ndarray]) -> Path:
 @pytest.mark.slow
 @pytest.mark.parametrize("path", SCENES, ids=[p.stem for p in SCENES])
 def test_scene_conforms(path):
-    result = conform_scene(tracer.load_scene(path), keep_images=True)
-    if not result.passed:
-        where = _write_failure_images(path.stem, result.images)
-        pytest.fail(f"{path.name}: " + "; ".join(result.failures) + f" (images in {where})")
-    for feature, verdict in result.verdicts.items():
-        assert verdict.passed, feature
+    # The plain stratified render, then the adaptive one against the same cached
+    # reference (in one test, so two workers never render one reference twice).
+    scene = tracer.load_scene(path)
+    for adaptive in (False, True):
+        result = conform_scene(scene, keep_images=True, adaptive=adaptive)
+        mode = "adaptive" if adaptive else "plain"
+        if not result.passed:
+            where = _write_failure_images(f"{path.stem}.{mode}", result.images)
+            pytest.fail(
+                f"{path.name} ({mode}): " + "; ".join(result.failures) + f" (images in {where})"
+            )
+        for feature, verdict in result.verdicts.items():
+            assert verdict.passed, f"{mode}: {feature}"
