@@ -28,6 +28,7 @@ _AXES = {"x": 0, "y": 1, "z": 2}
 # renderer), or through virtual calls on Shape objects (only to measure the cost).
 DISPATCHES = ("kind", "virtual")
 
+
 def _rows(rows: list[list[float]], cols: int) -> np.ndarray:
     return np.ascontiguousarray(np.asarray(rows, dtype=np.float64).reshape(-1, cols))
 
