@@ -208,38 +208,43 @@ def _path_runs(scene, reference, spps, pixels) -> list[Run]:
     return runs
 
 
-def interleaved_medians(
+def interleaved(
     renders: dict[str, Callable[[], object]], repeats: int = REPEATS
-) -> dict[str, float]:
-    """Median seconds of each render, after one warm-up each, the renders taking
-    turns so that a slow spell of a shared machine falls on all of them alike."""
-    for render in renders.values():
-        render()
+) -> dict[str, Timed]:
+    """`_timed` for several renders at once, after one warm-up each, the renders
+    taking turns so that a slow spell of a shared machine falls on all of them alike."""
+    warmups = {name: render() for name, render in renders.items()}
+    results = dict(warmups)
     times: dict[str, list[float]] = {name: [] for name in renders}
     for _ in range(repeats):
         for name, render in renders.items():
             start = time.perf_counter()
-            render()
+            results[name] = render()
             times[name].append(time.perf_counter() - start)
-    return {name: statistics.median(t) for name, t in times.items()}
+    return {name: Timed(warmups[name], results[name], times[name]) for name in renders}
+
+
+def _median(timed: Timed) -> float:
+    return statistics.median(timed.times)
 
 
 def dispatch_seconds(scene: tracer.Scene, spp: int = PROCESS_SPP) -> dict[str, float]:
     """The tutorial's claim: dispatch by kind against virtual calls, same image."""
-    return interleaved_medians(
+    runs = interleaved(
         {d: lambda d=d: tracer.render(scene, spp=spp, dispatch=d) for d in ("kind", "virtual")}
     )
+    return {name: _median(t) for name, t in runs.items()}
 
 
 def numerics_runs(scene: tracer.Scene, reference: np.ndarray, spp: int = PROCESS_SPP) -> dict:
     """The precision choice: robust double against the tutorial's float32 algorithms."""
-    seconds = interleaved_medians(
+    runs = interleaved(
         {n: lambda n=n: tracer.render(scene, spp=spp, numerics=n) for n in ("robust", "tutorial")}
     )
     out = {}
-    for name, secs in seconds.items():
-        de, p99, _ = _errors(tracer.render(scene, spp=spp, numerics=name).image, reference)
-        out[name] = {"seconds": secs, "delta_e_mean": de, "delta_e_p99": p99}
+    for name, timed in runs.items():
+        de, p99, _ = _errors(timed.result.image, reference)
+        out[name] = {"seconds": _median(timed), "delta_e_mean": de, "delta_e_p99": p99}
     return out
 
 
@@ -249,24 +254,23 @@ def specialisation_runs(spp: int = SPECIALISATION_SPP) -> list[dict]:
     rows = []
     for name, file in SPECIALISATION_SCENES.items():
         scene = tracer.load_scene(BENCH_SCENES.parent / file)
-        seconds = interleaved_medians(
+        runs = interleaved(
             {
                 on: lambda on=on, s=scene: tracer.render(s, spp=spp, specialise=on)
                 for on in (True, False)
             }
         )
-        on = tracer.render(scene, spp=spp, specialise=True)
-        off = tracer.render(scene, spp=spp, specialise=False)
+        on, off = runs[True].result, runs[False].result
         rows.append(
             {
                 "name": name,
                 "scene": file,
                 "spp": spp,
-                "seconds_on": seconds[True],
-                "seconds_off": seconds[False],
+                "seconds_on": _median(runs[True]),
+                "seconds_off": _median(runs[False]),
                 "rays_on": on.rays,
                 "rays_off": off.rays,
-                "speedup": seconds[False] / seconds[True],
+                "speedup": _median(runs[False]) / _median(runs[True]),
                 "same_image": on.image.tobytes() == off.image.tobytes(),
             }
         )

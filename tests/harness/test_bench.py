@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from harness.bench import Run, SceneBench, derived, interleaved_medians, time_to_error
+from harness.bench import Run, SceneBench, derived, interleaved, time_to_error
 from harness.commands.bench import bench_plots
 from harness.cpu_steal import CpuTicks, steal_fraction
 from harness.report import build_report, render_html
@@ -51,13 +51,18 @@ def test_derived_ratios_name_the_fastest_configurations():
     assert d["virtual_over_kind"] == pytest.approx(1.25)
 
 
-def test_interleaved_medians_warm_up_then_alternate():
+def test_interleaved_warms_up_then_alternates_and_keeps_the_results():
     calls: list[str] = []
-    medians = interleaved_medians(
-        {"a": lambda: calls.append("a"), "b": lambda: calls.append("b")}, 3
-    )
+
+    def render(name: str):
+        calls.append(name)
+        return len(calls)
+
+    runs = interleaved({"a": lambda: render("a"), "b": lambda: render("b")}, 3)
     assert calls == ["a", "b"] * 4
-    assert set(medians) == {"a", "b"} and all(v >= 0 for v in medians.values())
+    assert set(runs) == {"a", "b"}
+    assert all(len(t.times) == 3 and all(v >= 0 for v in t.times) for t in runs.values())
+    assert (runs["a"].warmup, runs["a"].result, runs["b"].result) == (1, 7, 8)
 
 
 def test_steal_fraction_is_the_stolen_share_of_the_ticks_between_readings():
