@@ -6,6 +6,7 @@ Exit status: 0 success; 1 a gate failed; 2 bad input or usage; 130 interrupted.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
@@ -171,12 +172,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("tracer: interrupted", file=sys.stderr)
+        _leave_if_a_pass_runs()
         return EXIT_INTERRUPTED
     except RuntimeError as err:
         if not _reference_unavailable(err):
             raise
         print(f"tracer: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
+
+
+def _leave_if_a_pass_runs() -> None:
+    """Exit at once when an abandoned Mitsuba pass still runs (see `reference.render`)."""
+    render = sys.modules.get("reference.render")
+    if render is not None and render.pass_in_flight():
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(EXIT_INTERRUPTED)
 
 
 def _reference_unavailable(err: BaseException) -> bool:

@@ -3,13 +3,23 @@
 Samples are rendered in passes of at most `MAX_PASS_SPP` (and at most
 `MAX_PASS_SAMPLES` samples in all), each with its own seed, and averaged: the
 box filter weighs every sample alike, so the mean of equal passes is the
-estimate at the full sample count. Between passes a Ctrl-C stops the render.
+estimate at the full sample count.
+
+A pass is one JIT kernel launch that nothing can interrupt, and on a slow
+machine it takes seconds. So the passes run on a worker thread (Dr.Jit releases
+the GIL while a kernel runs) and the calling thread waits in short slices: a
+Ctrl-C reaches it at once and is re-raised there, and the worker stops before
+its next pass. The pass under way is abandoned, not waited for; a process that
+exits while one runs must leave with `os._exit` (`pass_in_flight` says when),
+since tearing Dr.Jit down under a running kernel crashes.
 """
 
 from __future__ import annotations
 
 import math
+import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import drjit as dr
@@ -21,8 +31,8 @@ from reference.integrator import mask_channel_names, register
 from reference.variant import choose_variant
 from tracer.scene import KIND_CODE, PRIMITIVE_KINDS, Scene
 
-# Most samples per pixel in one pass: a pass is one JIT kernel launch that
-# cannot be interrupted, and 256 = 16 x 16 strata keeps stratification useful.
+# Most samples per pixel in one pass: a pass is one JIT kernel launch, and
+# 256 = 16 x 16 strata keeps stratification useful.
 MAX_PASS_SPP = 256
 # Most samples (pixels x spp) in one pass: bounds the wavefront's memory (~2 GB).
 MAX_PASS_SAMPLES = 1 << 24
@@ -31,6 +41,10 @@ MAX_PASS_SAMPLES = 1 << 24
 SEED_STRIDE = 0x9E3779B9
 # A mask channel is "set" where any sample of the pixel set it: its mean > 0.
 MASK_THRESHOLD = 0.0
+# How often the waiting thread wakes to let a pending Ctrl-C through (seconds).
+_WAIT_SLICE = 0.05
+# One event per worker whose passes still run (abandoned or not), set when they end.
+_in_flight: set[threading.Event] = set()
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,13 +115,64 @@ def _compile_seconds(history: list[dict]) -> float | None:
     return sum(times) / 1000.0 if history else None
 
 
-def _passes(mi_scene, seed: int, count: int, per_pass: int) -> np.ndarray:
+def pass_in_flight() -> bool:
+    """Whether a Mitsuba pass is still running on a worker thread."""
+    return any(not done.is_set() for done in _in_flight)
+
+
+def _passes(mi_scene, seed: int, count: int, per_pass: int, stop: threading.Event) -> np.ndarray:
     total = None
     for index in range(count):
+        if stop.is_set():
+            raise KeyboardInterrupt
         image = mi.render(mi_scene, spp=per_pass, seed=pass_seed(seed, index))
         array = np.array(image, dtype=np.float64)
         total = array if total is None else total + array
     return total / count
+
+
+def _timed_passes(mi_scene, seed: int, count: int, per_pass: int, stop: threading.Event) -> dict:
+    """Mean of the passes, wall time, JIT compile time (Dr.Jit flags are per thread)."""
+    jit = dr.is_jit_v(mi.Float)
+    if jit:
+        dr.kernel_history()  # reading the history empties it
+        dr.set_flag(dr.JitFlag.KernelHistory, True)
+    start = time.perf_counter()
+    try:
+        mean = _passes(mi_scene, seed, count, per_pass, stop)
+    finally:
+        seconds = time.perf_counter() - start
+        history = dr.kernel_history() if jit else []
+        if jit:
+            dr.set_flag(dr.JitFlag.KernelHistory, False)
+    return {"mean": mean, "seconds": seconds, "compile": _compile_seconds(history) if jit else None}
+
+
+def _on_worker(work: Callable[[threading.Event], dict]) -> dict:
+    """Run `work(stop)` on a daemon thread; wait for it where a Ctrl-C can land."""
+    stop, done, outcome = threading.Event(), threading.Event(), {}
+
+    def body() -> None:
+        try:
+            outcome["value"] = work(stop)
+        except BaseException as err:  # handed to the waiting thread
+            outcome["error"] = err
+        finally:
+            done.set()
+            _in_flight.discard(done)
+
+    # (Not Thread.join: in Python 3.11 a Ctrl-C during join can leave is_alive() False.)
+    _in_flight.add(done)
+    threading.Thread(target=body, name="mitsuba-passes", daemon=True).start()
+    try:
+        while not done.wait(_WAIT_SLICE):
+            pass
+    except BaseException:
+        stop.set()
+        raise
+    if "error" in outcome:
+        raise outcome["error"]
+    return outcome["value"]
 
 
 def _masks(channels: np.ndarray, light_count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -156,18 +221,8 @@ def render_reference(
     cam = scene.camera
     per_pass = pass_spp(spp, cam.width * cam.height, sampler)
     mi_scene = load_scene_dict(scene_to_dict(scene, per_pass, seed, sampler))
-    jit = dr.is_jit_v(mi.Float)
-    if jit:
-        dr.kernel_history()  # reading the history empties it
-        dr.set_flag(dr.JitFlag.KernelHistory, True)
-    start = time.perf_counter()
-    try:
-        mean = _passes(mi_scene, seed, spp // per_pass, per_pass)
-    finally:
-        seconds = time.perf_counter() - start
-        history = dr.kernel_history() if jit else []
-        if jit:
-            dr.set_flag(dr.JitFlag.KernelHistory, False)
+    timed = _on_worker(lambda stop: _timed_passes(mi_scene, seed, spp // per_pass, per_pass, stop))
+    mean = timed["mean"]
     channels = mean[..., 3:]
     if channels.shape[-1] != len(mask_channel_names(len(scene.lights))):
         raise RuntimeError(f"expected mask channels, got {mean.shape[-1]} channels in all")
@@ -181,6 +236,6 @@ def render_reference(
         mitsuba_version=mi.__version__,
         spp=spp,
         passes=spp // per_pass,
-        seconds=seconds,
-        compile_seconds=_compile_seconds(history) if jit else None,
+        seconds=timed["seconds"],
+        compile_seconds=timed["compile"],
     )

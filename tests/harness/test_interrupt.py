@@ -40,6 +40,7 @@ def test_ctrl_c_stops_a_render_with_130_and_no_output(tmp_path):
     interrupt_render(tmp_path, [], wait=0.3)
 
 
-def test_ctrl_c_stops_a_mitsuba_reference_between_passes(tmp_path):
-    # Mitsuba renders in passes of at most 256 spp; the first one also compiles.
+def test_ctrl_c_stops_a_mitsuba_reference_within_a_pass(tmp_path):
+    # A pass (64 spp of 320x240, one kernel launch) takes about 2.5 s here, so
+    # 3 s in is inside one; the stop must not wait for that pass to end.
     interrupt_render(tmp_path, ["--renderer", "mitsuba"], wait=3.0)

@@ -74,3 +74,55 @@ def test_seed_changes_samples_but_is_deterministic(variant):
     assert np.array_equal(a, b)
     assert not np.array_equal(a, c)
     assert pass_seed(5, 0) == 5 and pass_seed(5, 1) != pass_seed(6, 0)
+
+
+# --- passes on a worker thread: a Ctrl-C lands at once -------------------------------
+
+
+def _interrupt_soon(seconds: float) -> None:
+    import _thread
+    import threading
+
+    threading.Timer(seconds, _thread.interrupt_main).start()
+
+
+def test_ctrl_c_lands_while_a_pass_still_runs_and_stops_the_next():
+    import threading
+    import time
+
+    released, started = threading.Event(), []
+
+    def work(stop):
+        started.append(time.monotonic())
+        released.wait(10.0)  # a pass that takes long and ignores everything
+        return {"next pass skipped": stop.is_set()}
+
+    _interrupt_soon(0.2)
+    begin = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        render_module._on_worker(work)
+    assert time.monotonic() - begin < 1.0  # not the 10 s the pass would take
+    assert render_module.pass_in_flight()  # abandoned, still running
+    released.set()
+    deadline = time.monotonic() + 5.0
+    while render_module.pass_in_flight() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert not render_module.pass_in_flight()
+
+
+def test_a_worker_error_reaches_the_caller():
+    def work(stop):
+        raise ValueError("bad pass")
+
+    with pytest.raises(ValueError, match="bad pass"):
+        render_module._on_worker(work)
+    assert not render_module.pass_in_flight()
+
+
+def test_passes_stop_before_the_next_pass_once_asked(variant):
+    import threading
+
+    stop = threading.Event()
+    stop.set()
+    with pytest.raises(KeyboardInterrupt):
+        render_module._passes(None, 0, 3, 1, stop)  # never reaches mi.render
