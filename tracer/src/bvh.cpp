@@ -179,6 +179,9 @@ void Bvh::build(TriangleSet &tris) {
     tris.group.swap(group);
     nodes_ = std::move(b.nodes);
     nodes_.shrink_to_fit();
+    const BvhNode &root = nodes_[0];
+    Vec3 lo{root.lo[0], root.lo[1], root.lo[2]}, hi{root.hi[0], root.hi[1], root.hi[2]};
+    bound_ = {(lo + hi) * 0.5, 0.25 * dot(hi - lo, hi - lo)};
 }
 
 namespace {
@@ -207,6 +210,9 @@ template <bool kAnyHit>
 bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, TriangleTest test,
                    int skip_tri, int skip_kind, int &tri) const {
     if (nodes_.empty()) return false;
+    // The bounding sphere's margin covers the double-precision test, not the
+    // tutorial's single-precision one, whose misses are part of what it shows.
+    if (test == TriangleTest::kWatertight && bound_.clearly_missed_by(ray, range)) return false;
     // A tree of one leaf (a handful of triangles) skips its box: the triangle tests
     // decide alone, and the reciprocal direction is not needed.
     const bool lone_leaf = nodes_.size() == 1;

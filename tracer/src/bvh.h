@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bounding_sphere.h"
 #include "triangle.h"
 
 namespace tracer {
@@ -52,6 +53,7 @@ class Bvh {
                   int skip_tri, int skip_kind, int &tri) const;
 
     std::vector<BvhNode> nodes_;
+    BoundingSphere bound_;  // around the root's box: most rays miss a small mesh outright
 };
 
 }  // namespace tracer

@@ -2,6 +2,7 @@
 // between two points, open or capped. Outward normals.
 #pragma once
 
+#include "bounding_sphere.h"
 #include "quadratic.h"
 #include "ray.h"
 
@@ -114,16 +115,10 @@ struct FiniteCylinder {
         return found;
     }
 
-    // Whether the ray stays beyond twice the radius of the bounding sphere (centre
-    // mid-axis, radius^2 = radius^2 + height^2 / 4), or starts beyond it and moves
-    // away: the factor 2 leaves room for any rounding of the cylinder's own test.
+    // The sphere around it: centre mid-axis, radius^2 = radius^2 + height^2 / 4.
     bool clearly_misses_bounds(const Ray &ray, Interval range) const {
-        Vec3 f = ray.o - (p0 + axis * (0.5 * height));
-        double bound2 = 4.0 * (radius * radius + 0.25 * height * height);
-        double b = dot(f, ray.d);
-        if (dot(f, f) > bound2 && b > 0.0 && range.lo >= 0.0) return true;
-        Vec3 g = f - ray.d * (b / dot(ray.d, ray.d));
-        return dot(g, g) > bound2;
+        BoundingSphere bound{p0 + axis * (0.5 * height), radius * radius + 0.25 * height * height};
+        return bound.clearly_missed_by(ray, range);
     }
 
     Vec3 normal(Vec3 p, int part) const {
