@@ -15,12 +15,13 @@ from .intersect import Hits, bounce_query, intersect, shadow_query
 from .loader import FEATURES, load_scene, parse_scene
 from .numerics import NUMERICS
 from .plan import Plan, explain, make_plan
-from .render import RenderResult, render
+from .render import DECISIONS, RenderResult, render
 from .scene import KIND_CODE, PRIMITIVE_KINDS, Scene
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "DECISIONS",
     "FAULTS",
     "FEATURES",
     "KIND_CODE",

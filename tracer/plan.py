@@ -72,7 +72,8 @@ def explain(plan: Plan, adaptive: bool, numerics: str, threads: int | None) -> l
         + plan.reflection_reason,
         "sampling: "
         + (
-            "adaptive (pilot at pixel corners and centres, full spp at edges)"
+            "adaptive (pilot at pixel corners and centres, a quarter of the spp beside "
+            "edges and on soft ones, the full spp at edges)"
             if adaptive
             else "stratified n x n"
         ),

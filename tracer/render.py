@@ -18,6 +18,10 @@ from .scene import Scene
 _POLL_SECONDS = 0.05
 # Seeds travel to the core as doubles: integers up to 2^53 are exact.
 MAX_SEED = 2**53 - 1
+# RenderResult.decision's codes (render.h PixelDecision): the full spp of a plain
+# render; the pilot's quadrature, kept outright or after verification; the
+# verify samples' mean over a soft edge; the full spp after the pilot.
+DECISIONS = ("full", "kept", "verified", "soft-edge", "refined")
 
 
 @dataclass(frozen=True, eq=False)
@@ -34,6 +38,8 @@ class RenderResult:
     samples : int32 (H, W), samples traced per pixel: spp; where adaptive, the pilot's
         (the centre and the 1 to 4 corners the pixel owns), plus spp where refined.
     rays : total rays traced (camera, shadow and reflected).
+    decision : uint8 (H, W), how the adaptive mode settled each pixel, an index
+        into `DECISIONS`; all "full" in a plain render.
     """
 
     image: np.ndarray
@@ -48,6 +54,7 @@ class RenderResult:
     seconds: float
     faults: tuple[str, ...] = ()
     adaptive: bool = False
+    decision: np.ndarray | None = None
 
     @property
     def mean_spp(self) -> float:
@@ -129,7 +136,7 @@ def render(
     seconds = time.perf_counter() - start
     if progress:
         progress(1.0)
-    image, obj, kinds, shadowed, reflected, samples, rays = job.outputs()
+    image, obj, kinds, shadowed, reflected, samples, rays, decision = job.outputs()
     return RenderResult(
         image,
         obj,
@@ -143,4 +150,5 @@ def render(
         seconds,
         faults,
         adaptive,
+        decision,
     )

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 import tracer
 from tracer.image_io import check_image_path
 
@@ -60,6 +62,8 @@ def render_scene(
         image, seconds = result.image, result.seconds
         if explain:
             print(f"  traced {result.mean_spp:.1f} samples per pixel, {result.rays} rays in all")
+            if adaptive:
+                print(f"  pixels: {_decision_shares(result)}")
     else:
         from reference import render_reference
 
@@ -69,3 +73,12 @@ def render_scene(
     h, w = image.shape[:2]
     print(f"wrote {out} ({w}x{h}, {renderer}, {seconds:.3f} s)")
     return out
+
+
+def _decision_shares(result: tracer.RenderResult) -> str:
+    """'kept 81.5%, verified 9.2%, ...': how the adaptive mode settled the pixels."""
+    counts = np.bincount(result.decision.ravel(), minlength=len(tracer.DECISIONS))
+    shares = counts / max(1, result.decision.size)
+    return ", ".join(
+        f"{name} {share:.1%}" for name, share in zip(tracer.DECISIONS, shares, strict=True) if share
+    )

@@ -1,5 +1,6 @@
 """Adaptive sampling (render.h): a corner-and-centre pilot, kept where it is smooth,
-verified beside disagreeing neighbours, the full stratified spp everywhere else."""
+verified beside disagreeing neighbours, soft edges at the verify count, the full
+stratified spp everywhere else."""
 
 from functools import cache
 from pathlib import Path
@@ -7,10 +8,14 @@ from pathlib import Path
 import numpy as np
 
 import tracer
+from tracer import DECISIONS
 
 SCENE = Path(__file__).parents[2] / "scenes" / "tutorial-showcase.toml"
 SPP = 64
 VERIFY = (8 // 2) ** 2  # (n / kVerifyDivisor)^2 samples check a pixel beside an edge
+# render.h's kSoftEdgeContrast: a soft edge's samples differ by at most this share.
+SOFT_EDGE_CONTRAST = 0.05
+KEPT, VERIFIED, SOFT, REFINED = (DECISIONS.index(d) for d in DECISIONS[1:])
 
 
 @cache
@@ -40,7 +45,12 @@ def extra(result) -> np.ndarray:
 
 
 def refined(result) -> np.ndarray:
-    return extra(result) >= SPP
+    return result.decision == REFINED
+
+
+def at_pilot(result) -> np.ndarray:
+    """Pixels whose value is the pilot's quadrature."""
+    return np.isin(result.decision, (KEPT, VERIFIED))
 
 
 def test_is_bit_identical_across_thread_counts():
@@ -61,6 +71,16 @@ def test_counts_every_pilot_sample_once_and_saves_samples():
     assert 2 < adaptive.mean_spp < SPP / 4
 
 
+def test_each_decision_traced_its_own_samples():
+    _, adaptive, plain, _ = renders()
+    e, d = extra(adaptive), adaptive.decision
+    assert (plain.decision == DECISIONS.index("full")).all()
+    assert set(np.unique(d)) == {KEPT, VERIFIED, SOFT, REFINED}
+    assert (e[d == KEPT] == 0).all()
+    assert (e[np.isin(d, (VERIFIED, SOFT))] == VERIFY).all()
+    assert np.isin(e[d == REFINED], (SPP, VERIFY + SPP)).all()
+
+
 def test_refined_pixels_are_the_plain_render_s():
     _, adaptive, plain, _ = renders()
     mask = refined(adaptive)
@@ -71,8 +91,8 @@ def test_refined_pixels_are_the_plain_render_s():
 def test_kept_pixels_match_a_denser_render():
     # Those kept outright and those kept after verification alike.
     _, adaptive, _, dense = renders()
-    kept = ~refined(adaptive)
-    assert (extra(adaptive)[kept] == VERIFY).any()
+    kept = at_pilot(adaptive)
+    assert (adaptive.decision[kept] == VERIFIED).any()
     diff = np.abs(adaptive.image[kept] - dense.image[kept]).max(axis=1)
     rel = diff / (dense.image[kept].max(axis=1) + 1e-3)
     # The quadrature is nearly exact where the pilot holds; the 256-spp render
@@ -81,11 +101,23 @@ def test_kept_pixels_match_a_denser_render():
     assert rel.max() < 0.02
 
 
+def test_soft_edges_match_a_denser_render():
+    # The mean of samples that differ by under 5% of their value: off the 256-spp
+    # render by a few 1e-3 as a rule, and at most by twice that bound.
+    _, adaptive, _, dense = renders()
+    soft = adaptive.decision == SOFT
+    assert soft.any()
+    diff = np.abs(adaptive.image[soft] - dense.image[soft]).max(axis=1)
+    rel = diff / (dense.image[soft].max(axis=1) + 1e-3)
+    assert np.percentile(rel, 99) < 0.01
+    assert rel.max() < 2 * SOFT_EDGE_CONTRAST
+
+
 def test_no_silhouette_is_left_at_the_pilot():
     # Neighbours whose central samples see different objects share two corners:
-    # their pilots cannot both agree, so at least one of them is refined.
+    # their pilots cannot both agree, so at least one of them is sampled anew.
     _, adaptive, plain, _ = renders()
-    r = refined(adaptive)
+    r = ~at_pilot(adaptive)
     across_x = plain.object[:, 1:] != plain.object[:, :-1]
     across_y = plain.object[1:, :] != plain.object[:-1, :]
     assert not (across_x & ~r[:, 1:] & ~r[:, :-1]).any()

@@ -221,6 +221,6 @@ NB_MODULE(_core, m) {
             return nb::make_tuple(to_numpy(o.image, {h, w, 3}), to_numpy(o.object, {h, w}),
                                   to_numpy(o.kinds, {h, w}), to_numpy(o.shadowed, {h, w}),
                                   to_numpy(o.reflected, {h, w}), to_numpy(o.samples, {h, w}),
-                                  to_numpy(o.rays, {h, w}));
+                                  to_numpy(o.rays, {h, w}), to_numpy(o.decision, {h, w}));
         });
 }

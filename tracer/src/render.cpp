@@ -25,6 +25,7 @@ RenderJob::RenderJob(Scene scene, int threads) : scene_(std::move(scene)) {
     out_.reflected.assign(pixels, 0);
     out_.samples.assign(pixels, 0);
     out_.rays.assign(pixels, 0);
+    out_.decision.assign(pixels, kFull);
 }
 
 RenderJob::~RenderJob() {
@@ -72,16 +73,23 @@ void RenderJob::drive() {
         Vec3 value;
         size_t p = size_t(y) * w + x;
         Pilot verdict = judge_pilot(x, y, value);
-        if (verdict == Pilot::kVerify) {
+        if (verdict == Pilot::kSoftEdge || verdict == Pilot::kVerify) {
             PixelSum check = trace_pixel(x, y, verify, kVerifyStream);
+            if (verdict == Pilot::kSoftEdge && soft(check)) {
+                out_.decision[p] = kSoftEdge;
+                return store(x, y, check, verify * verify);
+            }
             out_.samples[p] += verify * verify;
             out_.rays[p] += check.rays;
             bool same = check.uniform && check.signature == centre_signature_[p];
-            verdict = same ? Pilot::kKeep : Pilot::kRefine;
+            verdict = verdict == Pilot::kVerify && same ? Pilot::kKeep : Pilot::kRefine;
+            if (verdict == Pilot::kKeep) out_.decision[p] = kVerified;
         }
         if (verdict == Pilot::kKeep) {
+            if (out_.decision[p] == kFull) out_.decision[p] = kKept;
             for (int c = 0; c < 3; ++c) out_.image[p * 3 + c] = float(value[c]);
         } else {
+            out_.decision[p] = kRefined;
             store(x, y, trace_pixel(x, y, n_, 0), full);
         }
     });
@@ -136,6 +144,7 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t st
         sum.reflected = sum.reflected || rec.reflected;
         if (s == 0) sum.signature = rec.signature;
         sum.uniform = sum.uniform && rec.signature == sum.signature;
+        sum.lo = min(sum.lo, rec.radiance), sum.hi = max(sum.hi, rec.radiance);
     }
     return sum;
 }
@@ -190,10 +199,38 @@ bool RenderJob::pilot_agrees(int x, int y) const {
            corners_[bottom].signature == centre && corners_[bottom + 1].signature == centre;
 }
 
+// Whether the pilot's five values (the centre is in the image until the second
+// pass) differ by less than kSoftEdgeContrast of their mean, in every channel.
+bool RenderJob::pilot_is_soft(int x, int y) const {
+    const int w = scene_.camera.width;
+    const size_t p = size_t(y) * w + x;
+    const size_t top = size_t(y) * (w + 1) + x, bottom = top + w + 1;
+    const size_t corner[4] = {top, top + 1, bottom, bottom + 1};
+    for (int k = 0; k < 3; ++k) {
+        double lo = out_.image[p * 3 + k], hi = lo, sum = lo;
+        for (size_t c : corner) {
+            double v = corners_[c].radiance[k];
+            lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
+        }
+        if (hi - lo > kSoftEdgeContrast * sum / 5.0 + kSmoothFloor) return false;
+    }
+    return true;
+}
+
+// Whether the verify samples of a soft edge stayed within its contrast bound.
+bool RenderJob::soft(const PixelSum &check) const {
+    const int count = std::max(1, n_ / kVerifyDivisor);
+    for (int k = 0; k < 3; ++k) {
+        double mean = check.radiance[k] / (count * count);
+        if (check.hi[k] - check.lo[k] > kSoftEdgeContrast * mean + kSmoothFloor) return false;
+    }
+    return true;
+}
+
 RenderJob::Pilot RenderJob::judge_pilot(int x, int y, Vec3 &value) const {
     const int w = scene_.camera.width, h = scene_.camera.height;
     // Step 1: the pixel's own five samples saw one path signature.
-    if (!pilot_agrees(x, y)) return Pilot::kRefine;
+    if (!pilot_agrees(x, y)) return pilot_is_soft(x, y) ? Pilot::kSoftEdge : Pilot::kRefine;
     // Step 2: the quadrature, unless the corners and the centre differ too much.
     const size_t p = size_t(y) * w + x;
     const size_t top = size_t(y) * (w + 1) + x, bottom = top + w + 1;

@@ -18,9 +18,12 @@
 // horizon) and the pixel is refined. A pixel next to one whose samples disagree
 // may hold a feature thinner than the pilot's spacing: it is verified with
 // (n / kVerifyDivisor)^2 jittered samples and refined only if one of them saw
-// another path. Refined pixels, at edges, shadow boundaries and reflected
-// edges, get the full spp of stratified jittered samples: exactly the samples
-// a plain render traces there.
+// another path. A pixel whose own samples disagree but whose values differ by
+// less than kSoftEdgeContrast (neighbouring facets of a mesh, say) takes those
+// (n / kVerifyDivisor)^2 samples as its value if they stay within that bound.
+// Refined pixels, at edges, shadow boundaries and reflected edges, get the full
+// spp of stratified jittered samples: exactly the samples a plain render traces
+// there.
 // The decisions read only the finished pilot and the pixel's own samples, so
 // they too are independent of threads.
 #pragma once
@@ -44,6 +47,16 @@ struct RenderOutput {
     std::vector<uint8_t> reflected;  // H x W, 1 if any sample took a reflected ray
     std::vector<int32_t> samples;    // H x W, samples traced for the pixel
     std::vector<int64_t> rays;       // H x W, rays traced for the pixel
+    std::vector<uint8_t> decision;   // H x W, a PixelDecision
+};
+
+// How the adaptive mode settled a pixel (kFull everywhere in a plain render).
+enum PixelDecision : uint8_t {
+    kFull,      // plain render: the full spp
+    kKept,      // the pilot's quadrature
+    kVerified,  // the pilot's quadrature, after the verify samples saw its path
+    kSoftEdge,  // the verify samples' mean, over an edge of little contrast
+    kRefined,   // the full spp, after the pilot
 };
 
 // A render running on worker threads. start() returns at once; wait() blocks for
@@ -65,6 +78,11 @@ class RenderJob {
     // unchecked leaves a worst pixel of Delta E 10.4, refining them all gives 3.8
     // at 30 samples per pixel on average, verifying them 3.8 at 19.
     static constexpr int kVerifyDivisor = 2;
+    // Widest spread of a pixel's sample values, relative to their mean, at which an
+    // edge (samples that saw different paths) is soft enough to take the verify
+    // count of samples instead of the full spp: neighbouring facets of a mesh, a
+    // shadow edge on a dim surface. TODO measure.
+    static constexpr double kSoftEdgeContrast = 0.05;
     // The fewest strata per axis at which the pilot (about 2 samples per pixel) pays.
     static constexpr int kAdaptiveMinStrata = 2;
 
@@ -92,9 +110,10 @@ class RenderJob {
         int64_t rays = 0;
         uint64_t signature = 0;  // of the first sample
         bool uniform = true;     // every sample had the first one's signature
+        Vec3 lo{kInfinity, kInfinity, kInfinity}, hi{-kInfinity, -kInfinity, -kInfinity};
     };
     // What the pilot says of a pixel.
-    enum class Pilot { kKeep, kVerify, kRefine };
+    enum class Pilot { kKeep, kVerify, kSoftEdge, kRefine };
     // One pilot sample at a pixel corner.
     struct CornerSample {
         float radiance[3];
@@ -110,6 +129,8 @@ class RenderJob {
     void trace_pilot(int x, int y);
     bool pilot_agrees(int x, int y) const;
     Pilot judge_pilot(int x, int y, Vec3 &value) const;
+    bool pilot_is_soft(int x, int y) const;
+    bool soft(const PixelSum &check) const;
 
     Scene scene_;
     int threads_;
