@@ -111,101 +111,77 @@ def _errors(image: np.ndarray, reference: np.ndarray) -> tuple[float, float, flo
     return m.delta_e_mean, m.delta_e_p99, m.ssim
 
 
-def tracer_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int]) -> list[Run]:
-    runs = []
-    pixels = scene.camera.width * scene.camera.height
-    for adaptive in (False, True):
-        for spp in spps:
-            timed = _timed(lambda spp=spp, a=adaptive: tracer.render(scene, spp=spp, adaptive=a))
-            result, times = timed.result, timed.times
-            de, p99, ssim = _errors(result.image, reference)
-            runs.append(
-                Run(
-                    "tracer-adaptive" if adaptive else "tracer",
-                    spp,
-                    result.mean_spp,
-                    statistics.median(times),
-                    tuple(times),
-                    None,
-                    de,
-                    p99,
-                    ssim,
-                    result.rays,
-                    pixels,
-                )
-            )
-    return runs
-
-
-def mitsuba_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int]) -> list[Run]:
+def _renders_at(scene: tracer.Scene, spp: int) -> dict[str, Callable[[], object]]:
+    """Every configuration of the curves at one spp, by renderer name."""
     from reference import render_reference
 
-    runs = []
-    pixels = scene.camera.width * scene.camera.height
+    renders: dict[str, Callable[[], object]] = {
+        "tracer": lambda: tracer.render(scene, spp=spp),
+        "tracer-adaptive": lambda: tracer.render(scene, spp=spp, adaptive=True),
+    }
     for sampler in MITSUBA_SAMPLERS:
-        for spp in spps:
-            if sampler != "independent" and math.isqrt(spp) ** 2 != spp:
-                continue
-            timed = _timed(
-                lambda spp=spp, s=sampler: render_reference(scene, spp=spp, seed=1, sampler=s)
-            )
-            result, times = timed.result, timed.times
-            de, p99, ssim = _errors(result.image, reference)
-            runs.append(
-                Run(
-                    f"mitsuba-{sampler}",
-                    spp,
-                    spp,
-                    statistics.median(times),
-                    tuple(times),
-                    timed.warmup.compile_seconds,
-                    de,
-                    p99,
-                    ssim,
-                    None,
-                    pixels,
-                )
+        if sampler == "independent" or math.isqrt(spp) ** 2 == spp:
+            renders[f"mitsuba-{sampler}"] = lambda s=sampler: render_reference(
+                scene, spp=spp, seed=1, sampler=s
             )
     if not scene.has_reflection and scene.render.falloff == "inverse-square":
-        runs += _path_runs(scene, reference, spps, pixels)
-    return runs
+        renders["mitsuba-path"] = _path_render(scene, spp)
+    return renders
 
 
-def _path_runs(scene, reference, spps, pixels) -> list[Run]:
+def _path_render(scene: tracer.Scene, spp: int) -> Callable[[], np.ndarray]:
     """Mitsuba's stock `path` integrator at max_depth 2: the same image, natively."""
     import mitsuba as mi
 
     from reference.convert import scene_to_dict
 
+    mi_scene = mi.load_dict(
+        scene_to_dict(scene, spp, 1, "stratified", integrator={"type": "path", "max_depth": 2})
+    )
+
+    def render() -> np.ndarray:
+        image = np.asarray(mi.render(mi_scene, spp=spp, seed=1), dtype=np.float32)
+        return image[..., :3]
+
+    return render
+
+
+def _run(name: str, spp: int, timed: Timed, reference: np.ndarray, pixels: int) -> Run:
+    result = timed.result
+    image = result if isinstance(result, np.ndarray) else result.image
+    de, p99, ssim = _errors(image, reference)
+    is_tracer = name.startswith("tracer")
+    return Run(
+        name,
+        spp,
+        result.mean_spp if is_tracer else spp,
+        statistics.median(timed.times),
+        tuple(timed.times),
+        getattr(timed.warmup, "compile_seconds", None),
+        de,
+        p99,
+        ssim,
+        result.rays if is_tracer else None,
+        pixels,
+    )
+
+
+def curve_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int]) -> list[Run]:
+    """The tracer's and Mitsuba's time-against-error curves, each spp's configurations
+    timed in turns (`interleaved`), so a slow spell of the machine falls on both
+    renderers alike instead of on whichever ran during it."""
+    pixels = scene.camera.width * scene.camera.height
     runs = []
     for spp in spps:
-        mi_scene = mi.load_dict(
-            scene_to_dict(scene, spp, 1, "stratified", integrator={"type": "path", "max_depth": 2})
-        )
-
-        def render(mi_scene=mi_scene, spp=spp):
-            image = np.asarray(mi.render(mi_scene, spp=spp, seed=1), dtype=np.float32)
-            return image[..., :3]
-
-        timed = _timed(render)
-        image, times = timed.result, timed.times
-        de, p99, ssim = _errors(image, reference)
-        runs.append(
-            Run(
-                "mitsuba-path",
-                spp,
-                spp,
-                statistics.median(times),
-                tuple(times),
-                None,
-                de,
-                p99,
-                ssim,
-                None,
-                pixels,
-            )
-        )
-    return runs
+        for name, timed in interleaved(_renders_at(scene, spp)).items():
+            runs.append(_run(name, spp, timed, reference, pixels))
+    order = [
+        "tracer",
+        "tracer-adaptive",
+        *(f"mitsuba-{s}" for s in MITSUBA_SAMPLERS),
+        "mitsuba-path",
+    ]
+    return sorted(runs, key=lambda r: (order.index(r.renderer), r.spp))
 
 
 def interleaved(
@@ -355,10 +331,8 @@ def bench_scene(
     start = time.perf_counter()
     reference = cached_reference(scene, spp=reference_spp).image
     bench.reference_seconds = time.perf_counter() - start
-    log(f"{path.name}: tracer")
-    bench.runs += tracer_runs(scene, reference, spps)
-    log(f"{path.name}: Mitsuba")
-    bench.runs += mitsuba_runs(scene, reference, spps)
+    log(f"{path.name}: tracer and Mitsuba at each spp, in turns")
+    bench.runs += curve_runs(scene, reference, spps)
     log(f"{path.name}: whole-process and thread scaling")
     for renderer in ("tracer", "mitsuba"):
         bench.process_seconds[renderer] = whole_process_seconds(path, renderer)

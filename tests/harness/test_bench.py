@@ -65,6 +65,39 @@ def test_interleaved_warms_up_then_alternates_and_keeps_the_results():
     assert (runs["a"].warmup, runs["a"].result, runs["b"].result) == (1, 7, 8)
 
 
+def test_curves_take_turns_at_each_spp_and_come_back_grouped(monkeypatch):
+    import types
+
+    import numpy as np
+
+    from harness import bench
+
+    calls: list[tuple[str, int]] = []
+
+    def renders_at(scene, spp):
+        def render(name):
+            calls.append((name, spp))
+            return types.SimpleNamespace(image=np.zeros(1), mean_spp=spp / 2, rays=spp)
+
+        return {n: (lambda n=n: render(n)) for n in ("tracer", "mitsuba-stratified")}
+
+    monkeypatch.setattr(bench, "_renders_at", renders_at)
+    monkeypatch.setattr(bench, "_errors", lambda image, reference: (0.1, 0.2, 0.9))
+    scene = types.SimpleNamespace(camera=types.SimpleNamespace(width=2, height=3))
+    runs = bench.curve_runs(scene, np.zeros(1), [1, 4])
+    # Per spp: one warm-up each, then REPEATS rounds, the two renderers alternating.
+    per_spp = [("tracer", 1), ("mitsuba-stratified", 1)] * (1 + bench.REPEATS)
+    assert calls == per_spp + [(n, 4) for n, _ in per_spp]
+    assert [(r.renderer, r.spp) for r in runs] == [
+        ("tracer", 1),
+        ("tracer", 4),
+        ("mitsuba-stratified", 1),
+        ("mitsuba-stratified", 4),
+    ]
+    assert [r.mean_spp for r in runs] == [0.5, 2.0, 1, 4]  # Mitsuba takes exactly its spp
+    assert runs[1].rays == 4 and runs[2].rays is None and runs[0].pixels == 6
+
+
 def test_steal_fraction_is_the_stolen_share_of_the_ticks_between_readings():
     assert steal_fraction(CpuTicks(1000, 100), CpuTicks(1400, 200)) == pytest.approx(0.25)
     assert steal_fraction(None, CpuTicks(1, 0)) is None
