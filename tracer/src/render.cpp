@@ -73,9 +73,10 @@ void RenderJob::drive() {
         Vec3 value;
         size_t p = size_t(y) * w + x;
         Pilot verdict = judge_pilot(x, y, value);
+        PixelDecision decision = kKept;
         if (verdict == Pilot::kSoftEdge || verdict == Pilot::kVerify) {
             PixelSum check = trace_pixel(x, y, verify, kVerifyStream);
-            if (verdict == Pilot::kSoftEdge && soft(check)) {
+            if (verdict == Pilot::kSoftEdge && soft(check, verify * verify)) {
                 out_.decision[p] = kSoftEdge;
                 return store(x, y, check, verify * verify);
             }
@@ -83,10 +84,10 @@ void RenderJob::drive() {
             out_.rays[p] += check.rays;
             bool same = check.uniform && check.signature == centre_signature_[p];
             verdict = verdict == Pilot::kVerify && same ? Pilot::kKeep : Pilot::kRefine;
-            if (verdict == Pilot::kKeep) out_.decision[p] = kVerified;
+            decision = kVerified;
         }
         if (verdict == Pilot::kKeep) {
-            if (out_.decision[p] == kFull) out_.decision[p] = kKept;
+            out_.decision[p] = decision;
             for (int c = 0; c < 3; ++c) out_.image[p * 3 + c] = float(value[c]);
         } else {
             out_.decision[p] = kRefined;
@@ -199,6 +200,11 @@ bool RenderJob::pilot_agrees(int x, int y) const {
            corners_[bottom].signature == centre && corners_[bottom + 1].signature == centre;
 }
 
+// Whether values from lo to hi, of mean `mean`, differ by at most kSoftEdgeContrast.
+bool RenderJob::within_soft_contrast(double lo, double hi, double mean) {
+    return !(hi - lo > kSoftEdgeContrast * mean + kSmoothFloor);
+}
+
 // Whether the pilot's five values (the centre is in the image until the second
 // pass) differ by less than kSoftEdgeContrast of their mean, in every channel.
 bool RenderJob::pilot_is_soft(int x, int y) const {
@@ -212,18 +218,16 @@ bool RenderJob::pilot_is_soft(int x, int y) const {
             double v = corners_[c].radiance[k];
             lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
         }
-        if (hi - lo > kSoftEdgeContrast * sum / 5.0 + kSmoothFloor) return false;
+        if (!within_soft_contrast(lo, hi, sum / 5.0)) return false;
     }
     return true;
 }
 
 // Whether the verify samples of a soft edge stayed within its contrast bound.
-bool RenderJob::soft(const PixelSum &check) const {
-    const int count = std::max(1, n_ / kVerifyDivisor);
-    for (int k = 0; k < 3; ++k) {
-        double mean = check.radiance[k] / (count * count);
-        if (check.hi[k] - check.lo[k] > kSoftEdgeContrast * mean + kSmoothFloor) return false;
-    }
+bool RenderJob::soft(const PixelSum &check, int samples) const {
+    for (int k = 0; k < 3; ++k)
+        if (!within_soft_contrast(check.lo[k], check.hi[k], check.radiance[k] / samples))
+            return false;
     return true;
 }
 

@@ -130,7 +130,8 @@ class RenderJob {
     bool pilot_agrees(int x, int y) const;
     Pilot judge_pilot(int x, int y, Vec3 &value) const;
     bool pilot_is_soft(int x, int y) const;
-    bool soft(const PixelSum &check) const;
+    bool soft(const PixelSum &check, int samples) const;
+    static bool within_soft_contrast(double lo, double hi, double mean);
 
     Scene scene_;
     int threads_;
