@@ -1,5 +1,6 @@
 #include "render.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -192,12 +193,18 @@ void RenderJob::trace_pilot(int x, int y) {
         }
 }
 
+// A pixel's four pilot corners: top left, top right, bottom left, bottom right.
+std::array<const RenderJob::CornerSample *, 4> RenderJob::corners_of(int x, int y) const {
+    const size_t top = size_t(y) * (scene_.camera.width + 1) + x;
+    const size_t bottom = top + scene_.camera.width + 1;
+    return {&corners_[top], &corners_[top + 1], &corners_[bottom], &corners_[bottom + 1]};
+}
+
 bool RenderJob::pilot_agrees(int x, int y) const {
-    const size_t w = scene_.camera.width;
-    const uint64_t centre = centre_signature_[size_t(y) * w + x];
-    const size_t top = size_t(y) * (w + 1) + x, bottom = top + w + 1;
-    return corners_[top].signature == centre && corners_[top + 1].signature == centre &&
-           corners_[bottom].signature == centre && corners_[bottom + 1].signature == centre;
+    const uint64_t centre = centre_signature_[size_t(y) * scene_.camera.width + x];
+    for (const CornerSample *c : corners_of(x, y))
+        if (c->signature != centre) return false;
+    return true;
 }
 
 // Whether values from lo to hi, of mean `mean`, differ by at most kSoftEdgeContrast.
@@ -210,12 +217,10 @@ bool RenderJob::within_soft_contrast(double lo, double hi, double mean) {
 bool RenderJob::pilot_is_soft(int x, int y) const {
     const int w = scene_.camera.width;
     const size_t p = size_t(y) * w + x;
-    const size_t top = size_t(y) * (w + 1) + x, bottom = top + w + 1;
-    const size_t corner[4] = {top, top + 1, bottom, bottom + 1};
     for (int k = 0; k < 3; ++k) {
         double lo = out_.image[p * 3 + k], hi = lo, sum = lo;
-        for (size_t c : corner) {
-            double v = corners_[c].radiance[k];
+        for (const CornerSample *c : corners_of(x, y)) {
+            double v = c->radiance[k];
             lo = std::min(lo, v), hi = std::max(hi, v), sum += v;
         }
         if (!within_soft_contrast(lo, hi, sum / 5.0)) return false;
@@ -237,9 +242,7 @@ RenderJob::Pilot RenderJob::judge_pilot(int x, int y, Vec3 &value) const {
     if (!pilot_agrees(x, y)) return pilot_is_soft(x, y) ? Pilot::kSoftEdge : Pilot::kRefine;
     // Step 2: the quadrature, unless the corners and the centre differ too much.
     const size_t p = size_t(y) * w + x;
-    const size_t top = size_t(y) * (w + 1) + x, bottom = top + w + 1;
-    const CornerSample *c[4] = {&corners_[top], &corners_[top + 1], &corners_[bottom],
-                                &corners_[bottom + 1]};
+    const auto c = corners_of(x, y);
     double v[3];
     for (int k = 0; k < 3; ++k) {
         double mid = out_.image[p * 3 + k];
