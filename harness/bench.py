@@ -150,18 +150,18 @@ def _run(name: str, spp: int, timed: Timed, reference: np.ndarray, pixels: int) 
     result = timed.result
     image = result if isinstance(result, np.ndarray) else result.image
     de, p99, ssim = _errors(image, reference)
-    is_tracer = name.startswith("tracer")
+    # A tracer result says what it traced; Mitsuba's renders trace exactly spp.
     return Run(
         name,
         spp,
-        result.mean_spp if is_tracer else spp,
+        getattr(result, "mean_spp", spp),
         statistics.median(timed.times),
         tuple(timed.times),
         getattr(timed.warmup, "compile_seconds", None),
         de,
         p99,
         ssim,
-        result.rays if is_tracer else None,
+        getattr(result, "rays", None),
         pixels,
     )
 

@@ -77,7 +77,9 @@ def test_curves_take_turns_at_each_spp_and_come_back_grouped(monkeypatch):
     def renders_at(scene, spp):
         def render(name):
             calls.append((name, spp))
-            return types.SimpleNamespace(image=np.zeros(1), mean_spp=spp / 2, rays=spp)
+            if name == "tracer":  # a RenderResult says what it traced; a ReferenceRender does not
+                return types.SimpleNamespace(image=np.zeros(1), mean_spp=spp / 2, rays=spp)
+            return types.SimpleNamespace(image=np.zeros(1), spp=spp)
 
         return {n: (lambda n=n: render(n)) for n in ("tracer", "mitsuba-stratified")}
 
