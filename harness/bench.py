@@ -40,11 +40,13 @@ TARGET_ERRORS = (0.005, 0.05)
 # spp of the whole-process, thread-scaling and dispatch runs.
 PROCESS_SPP = 16
 # Suite scenes on which a specialisation applies, each timed with it on and off
-# (`tracer.plan`): the lone objects that need no shadow rays.
+# (`tracer.plan`): the lone objects that need no shadow rays, and a convex mesh
+# whose own shadow rays skip its BVH.
 SPECIALISATION_SCENES = {
     "no shadow rays (lone sphere)": "sphere-one-light.toml",
     "no shadow rays (lone plane)": "plane-floor.toml",
     "no shadow rays (lone infinite cylinder)": "cylinder-y.toml",
+    "shadow rays off a convex mesh skip it (icosphere)": "mesh-icosphere.toml",
 }
 SPECIALISATION_SPP = 256
 

@@ -100,6 +100,7 @@ def build_core_scene(
     lights = [[*li.position, *(li.intensity * c for c in li.color)] for li in scene.lights]
     cam = scene.camera
     settings = scene.render
+    plan = make_plan(scene, specialise)
     return _core.make_scene(
         _rows(prims[Sphere], 4),
         _info(info[Sphere], 2),
@@ -128,11 +129,12 @@ def build_core_scene(
                     settings.falloff == "inverse-square",
                     seed,
                     adaptive,
-                    make_plan(scene, specialise).shadow_rays,
+                    plan.shadow_rays,
                     dispatch == "virtual",
+                    plan.mesh_behind_facets,
                 ]
             ],
-            10,
+            11,
         ),
         core_faults(faults),
     )

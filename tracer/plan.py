@@ -2,7 +2,9 @@
 
 Model only what a scene needs: a scene whose only object is convex (or a lone
 plane or triangle) with a one-sided material cannot shadow itself, so no
-shadow rays are traced; a scene without reflective materials traces no
+shadow rays are traced; where the scene's triangles are one mesh lying behind
+each of its facets (a convex mesh), shadow rays leaving its front faces skip
+its BVH; a scene without reflective materials traces no
 reflected rays; triangles go into a BVH, analytic primitives are tested in a
 flat loop by kind. `tracer render --explain` prints the plan.
 """
@@ -11,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .convexity import lies_behind_its_facets
 from .scene import FiniteCylinder, InfiniteCylinder, Mesh, Plane, Scene, Sphere, Triangle
 
 # A lone object of these kinds cannot occlude a light from a point of its own
@@ -27,6 +30,8 @@ class Plan:
     reflection_reason: str
     analytic: int
     triangles: int
+    # Shadow rays leaving the mesh's front faces skip its triangles (convexity.py).
+    mesh_behind_facets: bool = False
     precision: str = "double"
 
 
@@ -56,7 +61,18 @@ def make_plan(scene: Scene, specialise: bool = True) -> Plan:
         if isinstance(o, Mesh | Triangle)
     )
     analytic = sum(not isinstance(o, Mesh | Triangle) for o in objects)
-    return Plan(shadow, why, reflection, reason, analytic, triangles)
+    behind = specialise and shadow and _sole_mesh_behind_its_facets(objects)
+    return Plan(shadow, why, reflection, reason, analytic, triangles, behind)
+
+
+def _sole_mesh_behind_its_facets(objects) -> bool:
+    """Whether the scene's triangles are one object lying behind each of its facets."""
+    meshes = [o for o in objects if isinstance(o, Mesh | Triangle)]
+    if len(meshes) != 1:
+        return False
+    if isinstance(meshes[0], Triangle):
+        return True  # flat
+    return lies_behind_its_facets(meshes[0].vertices, meshes[0].faces)
 
 
 def explain(plan: Plan, adaptive: bool, numerics: str, threads: int | None) -> list[str]:
@@ -65,7 +81,12 @@ def explain(plan: Plan, adaptive: bool, numerics: str, threads: int | None) -> l
         f"precision: {plan.precision} throughout (numerics '{numerics}')",
         f"analytic primitives: {plan.analytic}, tested in a flat loop by kind (no BVH)",
         f"triangles: {plan.triangles}"
-        + (", in a binned-SAH BVH, watertight test" if plan.triangles else ""),
+        + (", in a binned-SAH BVH, watertight test" if plan.triangles else "")
+        + (
+            "; one mesh lying behind each of its facets: shadow rays leaving it skip its BVH"
+            if plan.mesh_behind_facets
+            else ""
+        ),
         ("shadow rays: traced, " if plan.shadow_rays else "shadow rays: none, ")
         + plan.shadow_reason,
         ("reflected rays: traced, " if plan.reflection else "reflected rays: none, ")

@@ -30,7 +30,7 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
         if (scene.settings.shadow_rays) {
             Spawned shadow = spawn_segment(scene, hit, p, n, light.position);
             ++rays;
-            if (scene.occluded(shadow.ray, shadow.range, shadow.skip)) {
+            if (scene.occluded(shadow.ray, shadow.range, shadow.skip, shadow.clear_of_triangles)) {
                 shadowed |= 1u << i;
                 continue;
             }

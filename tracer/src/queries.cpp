@@ -20,7 +20,7 @@ int shadow_query(const Scene &scene, const Ray &ray, Vec3 light) {
     if (!scene.intersect(ray, Interval{0.0, kInfinity}, t, hit)) return -1;
     Vec3 p = hit_point(scene, hit, ray, t);
     Spawned s = spawn_segment(scene, hit, p, facing_normal(scene, hit, p, ray.d), light);
-    return scene.occluded(s.ray, s.range, s.skip) ? 1 : 0;
+    return scene.occluded(s.ray, s.range, s.skip, s.clear_of_triangles) ? 1 : 0;
 }
 
 int bounce_query(const Scene &scene, Ray ray, int max_bounces) {

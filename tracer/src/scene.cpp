@@ -65,10 +65,10 @@ bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hi
     return found;
 }
 
-bool Scene::occluded(const Ray &ray, Interval range, PrimRef skip) const {
+bool Scene::occluded(const Ray &ray, Interval range, PrimRef skip, bool clear_of_triangles) const {
     if (!shapes.empty()) {
         for (const auto &shape : shapes)
-            if (shape->occluded(*this, ray, range, skip)) return true;
+            if (shape->occluded(*this, ray, range, skip, clear_of_triangles)) return true;
         return false;
     }
     double t;
@@ -87,8 +87,18 @@ bool Scene::occluded(const Ray &ray, Interval range, PrimRef skip) const {
         for (int i = 0; i < int(finite_cylinders.size()); ++i)
             if (!skip.is(kCylinderFinite, i) && finite_cylinders[i].intersect(ray, range, t))
                 return true;
+    if (clear_of_triangles) return false;
     int skip_tri = skip.kind == kTriangle || skip.kind == kMesh ? skip.index : -1;
     return bvh.occluded(triangles, ray, range, triangle_test, skip_tri, ignore);
+}
+
+bool Scene::triangles_behind(PrimRef from, Vec3 n) const {
+    if (!settings.triangles_behind_facets || faults.flip_winding ||
+        triangle_test != TriangleTest::kWatertight ||
+        (from.kind != kTriangle && from.kind != kMesh))
+        return false;
+    // A front face: the shading normal is the facet's own, not one turned to the viewer.
+    return dot(n, triangles.normal(from.index)) > 0.0;
 }
 
 Vec3 Scene::normal(PrimRef ref, Vec3 p) const {

@@ -42,6 +42,9 @@ struct Settings {
     bool adaptive = false;          // spp only where a pilot pass finds pixels that differ
     bool shadow_rays = true;        // false only where no surface can occlude a light (plan.py)
     bool virtual_dispatch = false;  // intersect through Shape objects (shape.h), to measure it
+    // The triangles are one mesh lying behind each of its facets (plan.py): a shadow
+    // ray leaving one of its front faces cannot meet it.
+    bool triangles_behind_facets = false;
 };
 
 // Which primitive a hit is on: its kind, its index within that kind's array and,
@@ -107,8 +110,15 @@ struct Scene {
     bool intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit,
                    PrimRef skip = {}) const;
 
-    // Whether anything but `skip` blocks the ray within range (any hit, not the nearest).
-    bool occluded(const Ray &ray, Interval range, PrimRef skip = {}) const;
+    // Whether anything but `skip` blocks the ray within range (any hit, not the
+    // nearest); with `clear_of_triangles`, triangles are known not to (see below).
+    bool occluded(const Ray &ray, Interval range, PrimRef skip = {},
+                  bool clear_of_triangles = false) const;
+
+    // Whether a segment leaving a front face of `from` (shading normal n) towards a
+    // point in front of it is clear of every triangle: `from` is a face of the
+    // scene's one mesh and the mesh lies behind each of its facets (plan.py).
+    bool triangles_behind(PrimRef from, Vec3 n) const;
 
     // Geometric (unflipped) unit normal, and the hit point moved onto the surface.
     Vec3 normal(PrimRef ref, Vec3 p) const;

@@ -29,7 +29,8 @@ class AnalyticShape final : public Shape {
         return true;
     }
 
-    bool occluded(const Scene &, const Ray &ray, Interval range, PrimRef skip) const override {
+    bool occluded(const Scene &, const Ray &ray, Interval range, PrimRef skip,
+                  bool) const override {
         double t;
         return !skip.is(kKind, index_) && g_.intersect(ray, range, t);
     }
@@ -51,8 +52,10 @@ class TrianglesShape final : public Shape {
         return true;
     }
 
-    bool occluded(const Scene &s, const Ray &ray, Interval range, PrimRef skip) const override {
-        return s.bvh.occluded(s.triangles, ray, range, s.triangle_test, skip_triangle(skip), -1);
+    bool occluded(const Scene &s, const Ray &ray, Interval range, PrimRef skip,
+                  bool clear_of_triangles) const override {
+        return !clear_of_triangles &&
+               s.bvh.occluded(s.triangles, ray, range, s.triangle_test, skip_triangle(skip), -1);
     }
 
   private:

@@ -20,9 +20,9 @@ class Shape {
     // Nearest hit in range, not on `skip`: t and the primitive it is on.
     virtual bool intersect(const Scene &scene, const Ray &ray, Interval range, PrimRef skip,
                            double &t, PrimRef &hit) const = 0;
-    // Any hit in range, not on `skip`.
-    virtual bool occluded(const Scene &scene, const Ray &ray, Interval range,
-                          PrimRef skip) const = 0;
+    // Any hit in range, not on `skip`; triangles count none with `clear_of_triangles`.
+    virtual bool occluded(const Scene &scene, const Ray &ray, Interval range, PrimRef skip,
+                          bool clear_of_triangles) const = 0;
 };
 
 // One Shape per analytic primitive and one for all triangles (their BVH), in the

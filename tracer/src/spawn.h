@@ -12,11 +12,13 @@ namespace tracer {
 // which the hard-case suite shows failing once coordinates reach 1e3..1e4.
 constexpr double kTutorialEpsilon = 1e-4;
 
-// A spawned ray, the part of it that counts and the primitive it must ignore.
+// A spawned ray, the part of it that counts, the primitive it must ignore and,
+// for a shadow segment, whether no triangle can block it (Scene::triangles_behind).
 struct Spawned {
     Ray ray;
     Interval range;
     PrimRef skip;
+    bool clear_of_triangles = false;
 };
 
 // The shading point of a hit at parameter t: on the surface in robust mode.
@@ -47,7 +49,8 @@ inline Spawned spawn_segment(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, Ve
             return {{p, d}, {0.0, 1.0}, hit};
         default: {
             Vec3 o = offset_origin(p, n, d);
-            return {{o, target - o}, {0.0, kShadowSegmentEnd}, {}};
+            bool clear = scene.triangles_behind(hit, n) && dot(n, d) > 0.0;
+            return {{o, target - o}, {0.0, kShadowSegmentEnd}, {}, clear};
         }
     }
 }
