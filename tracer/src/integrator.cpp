@@ -76,10 +76,15 @@ PathRecord trace_path(const Scene &scene, Ray ray) {
             if (!m.two_sided) return rec;
             n = -n;
         }
-        // Step 3: direct light from every point light.
+        // Step 3: direct light from every point light. On a surface that shows none
+        // (black, or a perfect mirror) its shadows are invisible: they stay out of
+        // the signature, and past the first hit, where no mask records them, they
+        // are not traced (the term they would add is exactly zero).
         uint32_t shadowed = 0;
-        rec.radiance += throughput * direct_light(scene, hit, p, n, m, shadowed, rec.rays);
-        rec.signature = mix64(rec.signature ^ shadowed);
+        const bool shows = m.shows_direct_light();
+        if (shows || depth == 0)
+            rec.radiance += throughput * direct_light(scene, hit, p, n, m, shadowed, rec.rays);
+        if (shows) rec.signature = mix64(rec.signature ^ shadowed);
         if (depth == 0) rec.shadowed = shadowed;
         // Step 4: one mirror ray, unless the path has hit max_depth surfaces.
         if (!(m.k > 0.0) || depth + 1 >= scene.settings.max_depth) return rec;

@@ -26,6 +26,12 @@ struct Material {
     double k;           // reflectivity
     Vec3 mirror_color;  // tint of the reflected term
     bool two_sided;
+
+    // Whether direct light shows on it at all: its term color * (1 - k) is not
+    // exactly zero (a black surface, or a perfect mirror, shows none).
+    bool shows_direct_light() const {
+        return 1.0 - k != 0.0 && (color.x != 0.0 || color.y != 0.0 || color.z != 0.0);
+    }
 };
 
 struct PointLight {
