@@ -10,6 +10,8 @@ import numpy as np
 import tracer
 from tracer import DECISIONS
 
+from .conftest import scene_from
+
 SCENE = Path(__file__).parents[2] / "scenes" / "tutorial-showcase.toml"
 SPP = 64
 VERIFY = (8 // 2) ** 2  # (n / kVerifyDivisor)^2 samples check a pixel beside an edge
@@ -134,39 +136,19 @@ def test_one_sample_per_pixel_needs_no_pilot():
 # A perfect mirror with the shadow of a small sphere on it: the shadow is
 # invisible (a mirror shows no direct light), so it must not cost samples.
 MIRROR_SHADOW = """
-[scene]
-title = "A shadow on a perfect mirror"
-features = ["sphere", "point-light", "shadow", "reflection"]
-
-[camera]
-position = [0, 0, -6]
-look_at = [0, 0, 0]
-fov = 40
-width = 96
-height = 72
-
-[render]
-spp = 16
-max_depth = 4
-background = [0.2, 0.3, 0.4]
-
 [materials.mirror]
 color = [0, 0, 0]
 reflectivity = 1.0
-
 [materials.clay]
 color = [0.8, 0.5, 0.3]
-
 [[lights]]
 position = [0, 6, -1]
 intensity = 50.0
-
 [[objects]]
 type = "sphere"
 center = [0, 0, 0]
 radius = 1.5
 material = "mirror"
-
 [[objects]]
 type = "sphere"
 center = [0.3, 3.2, -0.4]
@@ -175,9 +157,8 @@ material = "clay"
 """
 
 
-def test_an_invisible_shadow_on_a_perfect_mirror_costs_no_samples(tmp_path):
-    path = tmp_path / "mirror-shadow.toml"
-    scene = tracer.parse_scene(path, MIRROR_SHADOW.encode())
+def test_an_invisible_shadow_on_a_perfect_mirror_costs_no_samples():
+    scene = scene_from(MIRROR_SHADOW, width=96, height=72, background="[0.2, 0.3, 0.4]")
     result = tracer.render(scene, spp=16, adaptive=True)
     mirror, shadowed = result.object == 0, result.shadowed != 0
     # Mirror pixels whose 3x3 neighbourhood is all mirror and holds both sides of the shadow.
@@ -191,7 +172,8 @@ def test_an_invisible_shadow_on_a_perfect_mirror_costs_no_samples(tmp_path):
             inside &= padded_mirror[dy : dy + h, dx : dx + w]
     boundary &= inside
     assert boundary.sum() >= 20  # the shadow really crosses the mirror
-    # Its path signatures ignore it: none is a soft edge or refined (the old
-    # signature, which mixed in the invisible shadow bits, made 35 of 80 so).
+    # Its path signatures ignore it: none is a soft edge or refined, and most are kept
+    # outright (with the invisible shadow bits in the signature, 39 of 40 took extra
+    # samples: 25 verified, 14 soft edges).
     assert np.isin(result.decision[boundary], (KEPT, VERIFIED)).all()
     assert (result.decision[boundary] == KEPT).mean() > 0.75
