@@ -40,6 +40,24 @@ def hit_figures(
     return out
 
 
+def _figures(
+    objects: Sequence[SceneObject],
+    modes: Sequence[str],
+    mitsuba: bool,
+    standin_size: float,
+    score: Callable[[np.ndarray], float],
+    traced: Callable[[tracer.Scene, str], np.ndarray],
+    referenced: Callable[[MitsubaScene], np.ndarray],
+) -> dict[str, float | None]:
+    """score() of the tracer's answers in each numerics column, and of Mitsuba's."""
+    scene = scene_of(objects)
+    out: dict[str, float | None] = {
+        column: score(traced(scene, numerics_of(column))) for column in modes
+    }
+    out[MITSUBA] = score(referenced(MitsubaScene(objects, standin_size))) if mitsuba else None
+    return out
+
+
 def shadow_figures(
     objects: Sequence[SceneObject],
     o: np.ndarray,
@@ -51,14 +69,14 @@ def shadow_figures(
     standin_size: float = 1e4,
 ) -> dict[str, float | None]:
     """score(verdicts) of `shadow_query` (-1 miss, 0 lit, 1 occluded), per column."""
-    scene = scene_of(objects)
-    out: dict[str, float | None] = {}
-    for column in modes:
-        out[column] = score(tracer.shadow_query(scene, o, d, lights, numerics=numerics_of(column)))
-    out[MITSUBA] = (
-        score(MitsubaScene(objects, standin_size).shadow(o, d, lights)) if mitsuba else None
-    )
-    return out
+
+    def traced(scene: tracer.Scene, numerics: str) -> np.ndarray:
+        return tracer.shadow_query(scene, o, d, lights, numerics=numerics)
+
+    def referenced(reference: MitsubaScene) -> np.ndarray:
+        return reference.shadow(o, d, lights)
+
+    return _figures(objects, modes, mitsuba, standin_size, score, traced, referenced)
 
 
 def bounce_figures(
@@ -72,12 +90,11 @@ def bounce_figures(
     standin_size: float = 1e4,
 ) -> dict[str, float | None]:
     """score(bounce counts) of `bounce_query`, per column."""
-    scene = scene_of(objects)
-    out: dict[str, float | None] = {}
-    for column in modes:
-        counts = tracer.bounce_query(scene, o, d, max_bounces, numerics=numerics_of(column))
-        out[column] = score(counts)
-    out[MITSUBA] = (
-        score(MitsubaScene(objects, standin_size).bounce(o, d, max_bounces)) if mitsuba else None
-    )
-    return out
+
+    def traced(scene: tracer.Scene, numerics: str) -> np.ndarray:
+        return tracer.bounce_query(scene, o, d, max_bounces, numerics=numerics)
+
+    def referenced(reference: MitsubaScene) -> np.ndarray:
+        return reference.bounce(o, d, max_bounces)
+
+    return _figures(objects, modes, mitsuba, standin_size, score, traced, referenced)
