@@ -16,7 +16,9 @@ import numpy as np
 # 1e-9 of it in front of its surface (offset.h): three orders of magnitude clear.
 BEHIND_TOLERANCE = 1e-12
 # Most facet-vertex heights the check computes (facets x vertices) before it gives
-# up and answers False: about 0.1 s at scene load.
+# up and answers False. The plan runs it once per render: measured 3 ms for the
+# 1280-face icosphere, 22 ms for a convex mesh of 8 million heights, so about 55 ms
+# at this limit.
 BEHIND_CHECK_LIMIT = 20_000_000
 # Facets per block of the height matrix, to bound its memory.
 _BLOCK = 256
