@@ -26,7 +26,10 @@ set_target_properties(tracer_core PROPERTIES POSITION_INDEPENDENT_CODE ON
 find_package(Threads REQUIRED)
 target_link_libraries(tracer_core PUBLIC Threads::Threads)
 # No -ffast-math: IEEE semantics keep NaN checks and the stable root forms meaningful.
-target_compile_options(tracer_core PRIVATE -Wall -Wextra)
+# -fno-math-errno changes no result: std::sqrt becomes one instruction instead of
+# one plus a library call that would set errno for a negative argument (about 3%
+# of the instructions of a diffuse bench scene, measured with callgrind).
+target_compile_options(tracer_core PRIVATE -Wall -Wextra -fno-math-errno)
 
 option(TRACER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(TRACER_SANITIZE)
