@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "slab_test.h"
 #include "tutorial.h"
 
 namespace tracer {
@@ -184,28 +185,6 @@ void Bvh::build(TriangleSet &tris) {
     bound_ = {(lo + hi) * 0.5, 0.25 * dot(hi - lo, hi - lo)};
 }
 
-namespace {
-
-// Slab test against float bounds in double precision. An origin exactly on a
-// slab of a box the ray runs parallel to gives 0 * inf = NaN; the comparisons
-// below then reject the box, which only loses triangles lying in the ray's own
-// plane, which the triangle test would miss anyway.
-inline bool hit_box(const BvhNode &n, Vec3 o, Vec3 inv, Interval range) {
-    double t0 = range.lo, t1 = range.hi;
-    for (int a = 0; a < 3; ++a) {
-        double near = (double(n.lo[a]) - o[a]) * inv[a];
-        double far = (double(n.hi[a]) - o[a]) * inv[a];
-        if (near > far) std::swap(near, far);
-        t0 = near > t0 ? near : t0;
-        t1 = far < t1 ? far : t1;
-    }
-    // Widened by a few ulps so the rounding of the two products never drops a box
-    // the ray grazes (pbrt-v4's 1 + 2 gamma(3) argument, in double).
-    return t0 <= t1 * (1.0 + 4.0 * DBL_EPSILON);
-}
-
-}  // namespace
-
 template <bool kAnyHit>
 bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, TriangleTest test,
                    int skip_tri, int skip_kind, int &tri) const {
@@ -216,7 +195,8 @@ bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, Tri
     // A tree of one leaf (a handful of triangles) skips its box: the triangle tests
     // decide alone, and the reciprocal direction is not needed.
     const bool lone_leaf = nodes_.size() == 1;
-    Vec3 inv = lone_leaf ? Vec3{} : Vec3{1.0 / ray.d.x, 1.0 / ray.d.y, 1.0 / ray.d.z};
+    SlabRay slab_ray;
+    if (!lone_leaf) slab_ray = SlabRay(ray);
     ShearedRay sheared(ray);
     bool found = false;
     int stack[kMaxDepth + 4];
@@ -224,7 +204,7 @@ bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, Tri
     int node = 0;
     for (;;) {
         const BvhNode &n = nodes_[node];
-        if (lone_leaf || hit_box(n, ray.o, inv, range)) {
+        if (lone_leaf || slab_hit(n.lo, n.hi, slab_ray, range)) {
             if (n.count > 0) {
                 for (int i = n.first; i < n.first + n.count; ++i) {
                     if (i == skip_tri) continue;
