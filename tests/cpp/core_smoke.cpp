@@ -38,15 +38,7 @@ Scene make_scene(Numerics numerics) {
     s.info[kPlane].push_back({0, 1});
     s.infinite_cylinders.push_back({{3, 0, 3}, 0.4, 1});
     s.info[kCylinderInfinite].push_back({0, 2});
-    FiniteCylinder fc;
-    fc.p0 = {-2, 0, -1};
-    fc.axis = {0, 1, 0};
-    fc.e1 = {1, 0, 0};
-    fc.e2 = {0, 0, -1};
-    fc.height = 1.5;
-    fc.radius = 0.4;
-    fc.caps = true;
-    s.finite_cylinders.push_back(fc);
+    s.finite_cylinders.push_back(FiniteCylinder::between({-2, 0, -1}, {-2, 1.5, -1}, 0.4, true));
     s.info[kCylinderFinite].push_back({0, 3});
     s.triangles.groups.push_back({0, 4, kMesh});
     add_icosahedron(s, {2, 0.7, -1}, 0.7, 0);

@@ -54,18 +54,8 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
     add_info(s.info[kCylinderInfinite], icyl_info, icyl.shape(0));
     require_columns(fcyl, 8, "finite cylinders");
     for (size_t i = 0; i < fcyl.shape(0); ++i) {
-        Vec3 p0 = vec_at(fcyl, i, 0), p1 = vec_at(fcyl, i, 3);
-        FiniteCylinder c;
-        c.p0 = p0;
-        c.height = length(p1 - p0);
-        c.axis = (p1 - p0) / c.height;
-        // Any unit vector across the axis, from the coordinate axis least aligned with it.
-        Vec3 helper = std::fabs(c.axis.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-        c.e1 = normalize(cross(helper, c.axis));
-        c.e2 = cross(c.axis, c.e1);
-        c.radius = fcyl(i, 6);
-        c.caps = fcyl(i, 7) != 0.0;
-        s.finite_cylinders.push_back(c);
+        s.finite_cylinders.push_back(FiniteCylinder::between(vec_at(fcyl, i, 0), vec_at(fcyl, i, 3),
+                                                             fcyl(i, 6), fcyl(i, 7) != 0.0));
     }
     add_info(s.info[kCylinderFinite], fcyl_info, fcyl.shape(0));
     require_columns(vertices, 3, "vertices");

@@ -71,6 +71,23 @@ struct FiniteCylinder {
     double height;  // |p1 - p0|
     double radius;
     bool caps;
+    BoundingSphere bound;  // centre mid-axis, radius^2 = radius^2 + height^2 / 4
+
+    // The cylinder of `radius` from p0 to p1 (distinct points), with its frame and bound.
+    static FiniteCylinder between(Vec3 p0, Vec3 p1, double radius, bool caps) {
+        FiniteCylinder c;
+        c.p0 = p0;
+        c.height = length(p1 - p0);
+        c.axis = (p1 - p0) / c.height;
+        // Any unit vector across the axis, from the coordinate axis least aligned with it.
+        Vec3 helper = std::fabs(c.axis.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+        c.e1 = normalize(cross(helper, c.axis));
+        c.e2 = cross(c.axis, c.e1);
+        c.radius = radius;
+        c.caps = caps;
+        c.bound = {p0 + c.axis * (0.5 * c.height), radius * radius + 0.25 * c.height * c.height};
+        return c;
+    }
 
     // Which part a hit is on: the side, the cap at p0, the cap at p1.
     enum Part { kSide = 0, kCap0 = 1, kCap1 = 2 };
@@ -83,7 +100,7 @@ struct FiniteCylinder {
     bool intersect_part(const Ray &ray, Interval range, double &t_hit, int &part) const {
         // Step 0: rays passing clearly beside the bounding sphere miss, with no
         // frame change and no division by the axis components.
-        if (clearly_misses_bounds(ray, range)) return false;
+        if (bound.clearly_missed_by(ray, range)) return false;
         // Step 1: the ray in the cylinder's frame.
         Vec3 o = ray.o - p0;
         double ou = dot(o, e1), ov = dot(o, e2), ow = dot(o, axis);
@@ -113,12 +130,6 @@ struct FiniteCylinder {
             }
         }
         return found;
-    }
-
-    // The sphere around it: centre mid-axis, radius^2 = radius^2 + height^2 / 4.
-    bool clearly_misses_bounds(const Ray &ray, Interval range) const {
-        BoundingSphere bound{p0 + axis * (0.5 * height), radius * radius + 0.25 * height * height};
-        return bound.clearly_missed_by(ray, range);
     }
 
     Vec3 normal(Vec3 p, int part) const {
