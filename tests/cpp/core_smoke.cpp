@@ -8,6 +8,8 @@
 
 #include "queries.h"
 #include "render.h"
+#include "sampler.h"
+#include "slab_test.h"
 
 using namespace tracer;
 
@@ -67,6 +69,34 @@ bool render(const Scene &s, int threads, std::vector<float> &image) {
     return true;
 }
 
+// The SSE2 slab test and the scalar one agree on random boxes and rays, and on
+// the NaN cases: origins exactly on a slab of a box the ray runs parallel to,
+// with +0 and -0 direction components. Returns the number of disagreements.
+int slab_disagreements() {
+    const float lo[3] = {-1.0f, 0.0f, 2.0f}, hi[3] = {1.0f, 0.5f, 3.0f};
+    const double edges[] = {-1.0, 0.0, 0.5, 1.0, 2.0, 3.0, -0.0, 0.25};
+    const double dirs[] = {0.0, -0.0, 1.0, -1.0, 0.3, -2.5};
+    int bad = 0;
+    auto check = [&](Vec3 o, Vec3 d, Interval range) {
+        Ray ray{o, d};
+        SlabRay r(ray);
+        if (slab_hit(lo, hi, r, range) != slab_hit_scalar(lo, hi, r, range)) ++bad;
+    };
+    for (double ox : edges)
+        for (double oy : edges)
+            for (double dx : dirs)
+                for (double dy : dirs)
+                    for (double dz : dirs) check({ox, oy, -4.0}, {dx, dy, dz}, {0.0, kInfinity});
+    uint64_t z = 1;
+    auto next = [&] { return to_unit(z = mix64(z)) * 8.0 - 4.0; };
+    for (int i = 0; i < 100000; ++i) {
+        Vec3 o{next(), next(), next()}, d{next(), next(), next()};
+        double hi_t = std::fabs(next());
+        check(o, d, {0.0, hi_t});
+    }
+    return bad;
+}
+
 }  // namespace
 
 int main() {
@@ -120,6 +150,7 @@ int main() {
         job.wait(0.02);
         job.cancel();
     }
+    if (int bad = slab_disagreements()) ++failures, std::printf("slab tests disagree: %d\n", bad);
     std::printf("core smoke: %s\n", failures ? "FAILED" : "ok");
     return failures ? 1 : 0;
 }
