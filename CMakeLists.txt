@@ -28,8 +28,10 @@ target_link_libraries(tracer_core PUBLIC Threads::Threads)
 # No -ffast-math: IEEE semantics keep NaN checks and the stable root forms meaningful.
 # -fno-math-errno changes no result: std::sqrt becomes one instruction instead of
 # one plus a library call that would set errno for a negative argument (about 3%
-# of the instructions of a diffuse bench scene, measured with callgrind).
-target_compile_options(tracer_core PRIVATE -Wall -Wextra -fno-math-errno)
+# of the instructions of a diffuse bench scene, measured with callgrind). Public:
+# the module that links the core compiles it again in its link-time optimisation.
+target_compile_options(tracer_core PRIVATE -Wall -Wextra)
+target_compile_options(tracer_core PUBLIC -fno-math-errno)
 
 option(TRACER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(TRACER_SANITIZE)
