@@ -40,12 +40,20 @@ float round_up(double x) {
     return double(f) < x ? std::nextafter(f, FLT_MAX) : f;
 }
 
+// A node of the binary tree as built, before its children's boxes move into it.
+struct BuildNode {
+    float lo[3], hi[3];  // bounds, rounded outward from the double-precision vertices
+    int32_t first;       // leaf: first triangle; inner: index of the second child
+    uint16_t count;      // leaf: triangles in it (> 0); inner: 0 (first child follows)
+    uint16_t axis;       // inner: the split axis
+};
+
 struct Builder {
     const TriangleSet &tris;
     std::vector<Box> boxes;
     std::vector<Vec3> centroids;
     std::vector<int32_t> order;
-    std::vector<BvhNode> nodes;
+    std::vector<BuildNode> nodes;
 
     explicit Builder(const TriangleSet &t) : tris(t) {
         size_t n = tris.size();
@@ -59,7 +67,7 @@ struct Builder {
         }
     }
 
-    void set_bounds(BvhNode &node, const Box &b) {
+    void set_bounds(BuildNode &node, const Box &b) {
         for (int a = 0; a < 3; ++a)
             node.lo[a] = round_down(b.lo[a]), node.hi[a] = round_up(b.hi[a]);
     }
@@ -147,10 +155,27 @@ struct Builder {
     }
 };
 
+// Inner node `i` of the built tree and the inner nodes below it, depth first, as
+// nodes holding their children's boxes; returns the index of node i's copy.
+int flatten(const std::vector<BuildNode> &built, int i, std::vector<BvhNode> &out) {
+    const int index = int(out.size());
+    out.emplace_back();
+    const int children[2] = {i + 1, built[i].first};
+    for (int k = 0; k < 2; ++k) {
+        const BuildNode &c = built[children[k]];
+        for (int a = 0; a < 3; ++a) out[index].lo[a][k] = c.lo[a], out[index].hi[a][k] = c.hi[a];
+        out[index].count[k] = c.count;
+        out[index].child[k] = c.count > 0 ? c.first : flatten(built, children[k], out);
+    }
+    out[index].axis = built[i].axis;
+    return index;
+}
+
 }  // namespace
 
 void Bvh::build(TriangleSet &tris) {
     nodes_.clear();
+    root_count_ = 0;
     Builder b(tris);
     // Triangles with an exactly zero cross product (collinear or repeated vertices)
     // have no plane and no normal: left out, so no ray can hit one. The watertight
@@ -178,58 +203,99 @@ void Bvh::build(TriangleSet &tris) {
     }
     tris.indices.swap(indices);
     tris.group.swap(group);
-    nodes_ = std::move(b.nodes);
+    // The built tree as nodes holding their children's boxes; a lone leaf as no node.
+    const BuildNode &root = b.nodes[0];
+    for (int a = 0; a < 3; ++a) root_lo_[a] = root.lo[a], root_hi_[a] = root.hi[a];
+    if (root.count > 0)
+        root_count_ = root.count;
+    else
+        flatten(b.nodes, 0, nodes_);
     nodes_.shrink_to_fit();
-    const BvhNode &root = nodes_[0];
     Vec3 lo{root.lo[0], root.lo[1], root.lo[2]}, hi{root.hi[0], root.hi[1], root.hi[2]};
     bound_ = {(lo + hi) * 0.5, 0.25 * dot(hi - lo, hi - lo)};
 }
 
 template <bool kAnyHit>
+bool Bvh::test_leaf(const TriangleSet &tris, const Ray &ray, const ShearedRay &sheared, int first,
+                    int count, Interval &range, TriangleTest test, int skip_tri, int skip_kind,
+                    int &tri, bool &found) const {
+    for (int i = first; i < first + count; ++i) {
+        if (i == skip_tri) continue;
+        if (kAnyHit && tris.groups[tris.group[i]].kind == skip_kind) continue;
+        Vec3 v0 = tris.vertex(i, 0), v1 = tris.vertex(i, 1), v2 = tris.vertex(i, 2);
+        double t;
+        bool hit = test == TriangleTest::kWatertight
+                       ? intersect_watertight(ray, sheared, v0, v1, v2, range, t)
+                       : tutorial::triangle(ray, v0, v1, v2, range, t);
+        if (!hit) continue;
+        found = true;
+        if (kAnyHit) return true;
+        range.hi = t, tri = i;
+    }
+    return false;
+}
+
+template <bool kAnyHit>
 bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, TriangleTest test,
                    int skip_tri, int skip_kind, int &tri) const {
-    if (nodes_.empty()) return false;
+    if (nodes_.empty() && root_count_ == 0) return false;
     // The bounding sphere's margin covers the double-precision test, not the
     // tutorial's single-precision one, whose misses are part of what it shows.
     if (test == TriangleTest::kWatertight && bound_.clearly_missed_by(ray, range)) return false;
-    // A tree of one leaf (a handful of triangles) skips its box: the triangle tests
-    // decide alone, and the reciprocal direction is not needed.
-    const bool lone_leaf = nodes_.size() == 1;
-    SlabRay slab_ray;
-    if (!lone_leaf) slab_ray = SlabRay(ray);
     ShearedRay sheared(ray);
     bool found = false;
-    int stack[kMaxDepth + 4];
+    // A tree of one leaf (a handful of triangles) skips its box: the triangle tests
+    // decide alone, and the reciprocal direction is not needed.
+    if (nodes_.empty()) {
+        test_leaf<kAnyHit>(tris, ray, sheared, 0, root_count_, range, test, skip_tri, skip_kind,
+                           tri, found);
+        return found;
+    }
+    const SlabRay slab_ray(ray);
+    if (!slab_hit(root_lo_, root_hi_, slab_ray, range)) return false;
+    // Children whose boxes the ray meets wait on the stack with their entry
+    // distance; one is skipped once a nearer hit has been found. That is the test
+    // its box would have given then, so the leaves visited, and their order, are
+    // those of testing each box when its turn comes.
+    struct Waiting {
+        int32_t child;
+        int count;
+        double entry;
+    } stack[kMaxDepth + 4];
     int top = 0;
     int node = 0;
     for (;;) {
+        // Step 1: both children's boxes; the near one (along the split axis) first.
         const BvhNode &n = nodes_[node];
-        if (lone_leaf || slab_hit(n.lo, n.hi, slab_ray, range)) {
-            if (n.count > 0) {
-                for (int i = n.first; i < n.first + n.count; ++i) {
-                    if (i == skip_tri) continue;
-                    if (kAnyHit && tris.groups[tris.group[i]].kind == skip_kind) continue;
-                    Vec3 v0 = tris.vertex(i, 0), v1 = tris.vertex(i, 1), v2 = tris.vertex(i, 2);
-                    double t;
-                    bool hit = test == TriangleTest::kWatertight
-                                   ? intersect_watertight(ray, sheared, v0, v1, v2, range, t)
-                                   : tutorial::triangle(ray, v0, v1, v2, range, t);
-                    if (!hit) continue;
-                    if (kAnyHit) return true;
-                    range.hi = t, tri = i, found = true;
-                }
-            } else {
-                // Visit the child on the ray's near side first.
-                bool second_first = ray.d[n.axis] < 0.0;
-                stack[top++] = second_first ? node + 1 : n.first;
-                node = second_first ? n.first : node + 1;
+        double entry[2];
+        const int hits = slab_hit_pair(n.lo, n.hi, slab_ray, range, entry);
+        const int near = ray.d[n.axis] < 0.0 ? 1 : 0, far = 1 - near;
+        if (hits & (1 << far)) stack[top++] = {n.child[far], n.count[far], entry[far]};
+        int child = -1;
+        if (hits & (1 << near)) {
+            if (n.count[near] == 0) {
+                node = n.child[near];
                 continue;
             }
+            if (test_leaf<kAnyHit>(tris, ray, sheared, n.child[near], n.count[near], range, test,
+                                   skip_tri, skip_kind, tri, found))
+                return true;
         }
-        if (top == 0) break;
-        node = stack[--top];
+        // Step 2: the next waiting child still nearer than the nearest hit.
+        for (;;) {
+            if (top == 0) return found;
+            const Waiting w = stack[--top];
+            if (!(w.entry <= range.hi * kSlabWiden)) continue;
+            if (w.count == 0) {
+                child = w.child;
+                break;
+            }
+            if (test_leaf<kAnyHit>(tris, ray, sheared, w.child, w.count, range, test, skip_tri,
+                                   skip_kind, tri, found))
+                return true;
+        }
+        node = child;
     }
-    return found;
 }
 
 bool Bvh::intersect(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,

@@ -1,6 +1,7 @@
 // A bounding volume hierarchy over triangles: binned SAH build (Wald 2007),
-// 32-byte nodes with float bounds rounded outward, depth-first traversal near
-// child first. Built once per scene on one thread, so it is the same whatever
+// float bounds rounded outward, depth-first traversal near child first. Each
+// 64-byte inner node holds its two children's boxes, so one SSE2 slab test
+// checks both. Built once per scene on one thread, so it is the same whatever
 // the render's thread count.
 #pragma once
 
@@ -12,13 +13,16 @@
 
 namespace tracer {
 
-struct BvhNode {
-    float lo[3], hi[3];  // bounds, rounded outward from the double-precision vertices
-    int32_t first;       // leaf: first triangle; inner: index of the second child
-    uint16_t count;      // leaf: triangles in it (> 0); inner: 0 (first child follows)
-    uint16_t axis;       // inner: the split axis, to visit the near child first
+// An inner node: its two children's bounds, axis by axis so one register holds
+// one slab of both, and what each child is (an inner node or a leaf).
+struct alignas(64) BvhNode {
+    float lo[3][2], hi[3][2];  // [axis][child], rounded outward from the double vertices
+    int32_t child[2];          // inner child: its node index; leaf: its first triangle
+    uint16_t count[2];         // leaf: triangles in it (> 0); inner child: 0
+    uint16_t axis;             // the split axis: child 1 comes first where the ray runs down it
+    uint16_t unused = 0;
 };
-static_assert(sizeof(BvhNode) == 32, "nodes stay 32 bytes");
+static_assert(sizeof(BvhNode) == 64, "nodes stay one cache line");
 
 // kWatertight: Woop, Benthin and Wald (2013) in double, the default.
 // kTutorial: Moller and Trumbore (1997) in single precision, as the tutorial.
@@ -44,7 +48,9 @@ class Bvh {
     bool occluded(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,
                   int skip_tri, int skip_kind) const;
 
-    size_t node_count() const { return nodes_.size(); }
+    size_t node_count() const {  // boxes: each inner node's two and the root's
+        return nodes_.empty() ? (root_count_ > 0) : 2 * nodes_.size() + 1;
+    }
     size_t bytes() const { return nodes_.size() * sizeof(BvhNode); }
 
   private:
@@ -52,7 +58,15 @@ class Bvh {
     bool traverse(const TriangleSet &tris, const Ray &ray, Interval &range, TriangleTest test,
                   int skip_tri, int skip_kind, int &tri) const;
 
-    std::vector<BvhNode> nodes_;
+    // The triangles of one leaf in range; true once an any-hit query has its answer.
+    template <bool kAnyHit>
+    bool test_leaf(const TriangleSet &tris, const Ray &ray, const ShearedRay &sheared, int first,
+                   int count, Interval &range, TriangleTest test, int skip_tri, int skip_kind,
+                   int &tri, bool &found) const;
+
+    std::vector<BvhNode> nodes_;  // empty when the root is a leaf
+    float root_lo_[3] = {}, root_hi_[3] = {};
+    int root_count_ = 0;    // triangles in the root when it is a leaf, else 0
     BoundingSphere bound_;  // around the root's box: most rays miss a small mesh outright
 };
 
