@@ -264,12 +264,13 @@ bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, Tri
     } stack[kMaxDepth + 4];
     int top = 0;
     int node = 0;
+    const int backwards[3] = {ray.d.x < 0.0, ray.d.y < 0.0, ray.d.z < 0.0};
     for (;;) {
         // Step 1: both children's boxes; the near one (along the split axis) first.
         const BvhNode &n = nodes_[node];
         double entry[2];
         const int hits = slab_hit_pair(n.lo, n.hi, slab_ray, range, entry);
-        const int near = ray.d[n.axis] < 0.0 ? 1 : 0, far = 1 - near;
+        const int near = backwards[n.axis], far = 1 - near;
         if (hits & (1 << far)) stack[top++] = {n.child[far], n.count[far], entry[far]};
         int child = -1;
         if (hits & (1 << near)) {

@@ -36,7 +36,10 @@ struct ShearedRay {
 inline bool intersect_watertight(const Ray &ray, const ShearedRay &s, Vec3 v0, Vec3 v1, Vec3 v2,
                                  Interval range, double &t_hit) {
     // Step 1: vertices relative to the origin, sheared so the ray runs along +z.
-    Vec3 a = v0 - ray.o, b = v1 - ray.o, c = v2 - ray.o;
+    // (Arrays, so the ray's axes index them without a chain of selects.)
+    const double a[3] = {v0.x - ray.o.x, v0.y - ray.o.y, v0.z - ray.o.z};
+    const double b[3] = {v1.x - ray.o.x, v1.y - ray.o.y, v1.z - ray.o.z};
+    const double c[3] = {v2.x - ray.o.x, v2.y - ray.o.y, v2.z - ray.o.z};
     double ax = a[s.kx] - s.sx * a[s.kz], ay = a[s.ky] - s.sy * a[s.kz];
     double bx = b[s.kx] - s.sx * b[s.kz], by = b[s.ky] - s.sy * b[s.kz];
     double cx = c[s.kx] - s.sx * c[s.kz], cy = c[s.ky] - s.sy * c[s.kz];
