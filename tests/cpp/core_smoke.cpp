@@ -108,6 +108,43 @@ int slab_disagreements() {
     return bad;
 }
 
+// A bounding sphere rejects only rays that the shape's own test misses: rays
+// grazing a sphere of the same size and a finite cylinder inside it, from origins
+// up to 1e6 away. Returns the number of rejected rays that the shape's test hits.
+int bound_violations() {
+    uint64_t z = 7;
+    auto next = [&] { return to_unit(z = mix64(z)); };
+    auto unit = [&] {
+        Vec3 v{next() - 0.5, next() - 0.5, next() - 0.5};
+        return normalize(v);
+    };
+    int bad = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const double scale = std::pow(10.0, 6.0 * next()),
+                     radius = std::pow(10.0, 3.0 * next() - 2.0);
+        const Vec3 centre = unit() * (scale * next());
+        // A ray passing the centre at radius (1 + gap), gap from 1e-16 to 1e-3.
+        Vec3 d = unit(), across = normalize(cross(d, unit()));
+        const double gap = std::pow(10.0, -16.0 + 13.0 * next());
+        Vec3 o = centre + across * (radius * (1.0 + gap)) - d * (scale * next() + radius);
+        Ray ray{o, d * (0.5 + next())};
+        Interval range{0.0, next() < 0.5 ? kInfinity : 2.0 * scale * next()};
+        double t;
+        const BoundingSphere bound{centre, radius};
+        if (bound.clearly_missed_by(ray, range) && Sphere{centre, radius}.intersect(ray, range, t))
+            ++bad;
+        const Vec3 axis = unit();
+        const FiniteCylinder c = FiniteCylinder::between(
+            centre - axis * (0.6 * radius), centre + axis * (0.6 * radius), 0.8 * radius, true);
+        FiniteCylinder unbounded = c;
+        unbounded.bound.radius = kInfinity;
+        int part;
+        bool culled = !c.intersect_part(ray, range, t, part);
+        if (culled && unbounded.intersect_part(ray, range, t, part)) ++bad;
+    }
+    return bad;
+}
+
 }  // namespace
 
 int main() {
@@ -161,6 +198,7 @@ int main() {
         job.wait(0.02);
         job.cancel();
     }
+    if (int bad = bound_violations()) ++failures, std::printf("bounds reject hits: %d\n", bad);
     if (int bad = slab_disagreements()) ++failures, std::printf("slab tests disagree: %d\n", bad);
     std::printf("core smoke: %s\n", failures ? "FAILED" : "ok");
     return failures ? 1 : 0;

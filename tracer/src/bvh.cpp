@@ -212,7 +212,7 @@ void Bvh::build(TriangleSet &tris) {
         flatten(b.nodes, 0, nodes_);
     nodes_.shrink_to_fit();
     Vec3 lo{root.lo[0], root.lo[1], root.lo[2]}, hi{root.hi[0], root.hi[1], root.hi[2]};
-    bound_ = {(lo + hi) * 0.5, 0.25 * dot(hi - lo, hi - lo)};
+    bound_ = {(lo + hi) * 0.5, 0.5 * length(hi - lo)};
 }
 
 template <bool kAnyHit>
@@ -242,17 +242,17 @@ bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, Tri
     // The bounding sphere's margin covers the double-precision test, not the
     // tutorial's single-precision one, whose misses are part of what it shows.
     if (test == TriangleTest::kWatertight && bound_.clearly_missed_by(ray, range)) return false;
-    ShearedRay sheared(ray);
     bool found = false;
     // A tree of one leaf (a handful of triangles) skips its box: the triangle tests
     // decide alone, and the reciprocal direction is not needed.
     if (nodes_.empty()) {
-        test_leaf<kAnyHit>(tris, ray, sheared, 0, root_count_, range, test, skip_tri, skip_kind,
-                           tri, found);
+        test_leaf<kAnyHit>(tris, ray, ShearedRay(ray), 0, root_count_, range, test, skip_tri,
+                           skip_kind, tri, found);
         return found;
     }
     const SlabRay slab_ray(ray);
     if (!slab_hit(root_lo_, root_hi_, slab_ray, range)) return false;
+    const ShearedRay sheared(ray);
     // Children whose boxes the ray meets wait on the stack with their entry
     // distance; one is skipped once a nearer hit has been found. That is the test
     // its box would have given then, so the leaves visited, and their order, are

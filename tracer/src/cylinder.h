@@ -85,7 +85,8 @@ struct FiniteCylinder {
         c.e2 = cross(c.axis, c.e1);
         c.radius = radius;
         c.caps = caps;
-        c.bound = {p0 + c.axis * (0.5 * c.height), radius * radius + 0.25 * c.height * c.height};
+        c.bound = {p0 + c.axis * (0.5 * c.height),
+                   std::sqrt(radius * radius + 0.25 * c.height * c.height)};
         return c;
     }
 
