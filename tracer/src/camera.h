@@ -14,6 +14,10 @@ struct Camera {
     Vec3 forward, left, up;  // orthonormal frame, Mitsuba's look_at
     double tan_half_fov_x;   // fov across the image width
     int width, height;       // pixels
+    // Precomputed for generate(): film coordinates scale by these instead of
+    // dividing by the image size per ray.
+    double to_ndc_x, to_ndc_y;  // 2 / width, 2 / height
+    double scale_y;             // tan_half_fov_x * height / width
 
     static Camera look_at(Vec3 position, Vec3 target, Vec3 up_hint, double fov_degrees, int width,
                           int height) {
@@ -25,13 +29,16 @@ struct Camera {
         c.tan_half_fov_x = std::tan(fov_degrees * M_PI / 360.0);
         c.width = width;
         c.height = height;
+        c.to_ndc_x = 2.0 / width;
+        c.to_ndc_y = 2.0 / height;
+        c.scale_y = c.tan_half_fov_x * height / width;
         return c;
     }
 
     // Ray through film point (fx, fy) in pixels from the top-left corner.
     Ray generate(double fx, double fy) const {
-        double sx = (1.0 - 2.0 * fx / width) * tan_half_fov_x;  // +: towards `left`
-        double sy = (1.0 - 2.0 * fy / height) * tan_half_fov_x * height / width;
+        double sx = (1.0 - fx * to_ndc_x) * tan_half_fov_x;  // +: towards `left`
+        double sy = (1.0 - fy * to_ndc_y) * scale_y;
         return Ray{position, normalize(forward + left * sx + up * sy)};
     }
 };
