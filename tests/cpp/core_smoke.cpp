@@ -34,7 +34,7 @@ void add_icosahedron(Scene &s, Vec3 c, double r, int group) {
 
 Scene make_scene(Numerics numerics) {
     Scene s;
-    s.spheres.push_back({{0, 1, 0}, 1.0});
+    s.spheres.push_back(Sphere::at({0, 1, 0}, 1.0));
     s.info[kSphere].push_back({1, 0});
     s.planes.push_back(Plane::from_coefficients({0, 2, 0}, 0.0));
     s.info[kPlane].push_back({0, 1});
@@ -131,7 +131,8 @@ int bound_violations() {
         Interval range{0.0, next() < 0.5 ? kInfinity : 2.0 * scale * next()};
         double t;
         const BoundingSphere bound{centre, radius};
-        if (bound.clearly_missed_by(ray, range) && Sphere{centre, radius}.intersect(ray, range, t))
+        if (bound.clearly_missed_by(ray, range) &&
+            Sphere::at(centre, radius).intersect(ray, range, t))
             ++bad;
         const Vec3 axis = unit();
         const FiniteCylinder c = FiniteCylinder::between(

@@ -39,7 +39,7 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
     Scene s;
     require_columns(spheres, 4, "spheres");
     for (size_t i = 0; i < spheres.shape(0); ++i)
-        s.spheres.push_back({vec_at(spheres, i, 0), spheres(i, 3)});
+        s.spheres.push_back(Sphere::at(vec_at(spheres, i, 0), spheres(i, 3)));
     add_info(s.info[kSphere], sphere_info, spheres.shape(0));
     require_columns(planes, 4, "planes");
     for (size_t i = 0; i < planes.shape(0); ++i)

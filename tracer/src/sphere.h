@@ -12,6 +12,9 @@ constexpr double kMissMargin = 1.000002;
 struct Sphere {
     Vec3 center;
     double radius;
+    double inv_radius;  // 1 / radius, the factor normal() scales by
+
+    static Sphere at(Vec3 center, double radius) { return {center, radius, 1.0 / radius}; }
 
     // Nearest t in `range` where the ray meets the sphere.
     bool intersect(const Ray &ray, Interval range, double &t_hit) const {
@@ -40,7 +43,7 @@ struct Sphere {
         return false;
     }
 
-    Vec3 normal(Vec3 p) const { return (p - center) / radius; }
+    Vec3 normal(Vec3 p) const { return (p - center) * inv_radius; }
 
     // Moves a computed hit point onto the surface along the radius.
     Vec3 project(Vec3 p) const {
