@@ -4,6 +4,14 @@
 #include <algorithm>
 #include <cmath>
 
+// Forced inline where the compiler would otherwise call it: a Vec3 argument (24
+// bytes) travels through the stack in a call, which costs more than the body.
+#if defined(__GNUC__)
+#define TRACER_INLINE inline __attribute__((always_inline))
+#else
+#define TRACER_INLINE inline
+#endif
+
 namespace tracer {
 
 struct Vec3 {
@@ -25,8 +33,8 @@ inline double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline Vec3 cross(Vec3 a, Vec3 b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-inline double length(Vec3 a) { return std::sqrt(dot(a, a)); }
-inline Vec3 normalize(Vec3 a) { return a / length(a); }
+TRACER_INLINE double length(Vec3 a) { return std::sqrt(dot(a, a)); }
+TRACER_INLINE Vec3 normalize(Vec3 a) { return a / length(a); }
 inline Vec3 min(Vec3 a, Vec3 b) {
     return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};
 }
