@@ -35,11 +35,14 @@ struct Camera {
         return c;
     }
 
-    // Ray through film point (fx, fy) in pixels from the top-left corner.
+    // Ray through film point (fx, fy) in pixels from the top-left corner. Its
+    // direction is not unit length (1 on the axis, up to 1 / cos of the corner's
+    // angle off it): every robust intersection test takes any length, and the
+    // square root and division of normalising sit at the start of each sample.
     Ray generate(double fx, double fy) const {
         double sx = (1.0 - fx * to_ndc_x) * tan_half_fov_x;  // +: towards `left`
         double sy = (1.0 - fy * to_ndc_y) * scale_y;
-        return Ray{position, normalize(forward + left * sx + up * sy)};
+        return Ray{position, forward + left * sx + up * sy};
     }
 };
 

@@ -124,7 +124,12 @@ void RenderJob::for_tile(int tile, const std::function<void(int, int)> &pixel) {
 
 PathRecord RenderJob::trace_point(double fx, double fy) const {
     const double shift = scene_.faults.half_pixel_camera ? 0.5 : 0.0;
-    return trace_path(scene_, scene_.camera.generate(fx + shift, fy));
+    Ray ray = scene_.camera.generate(fx + shift, fy);
+    // The tutorial's single-precision tests run as the tutorial runs them, on unit
+    // rays: their rounding, and so what the hard-case suite shows of them, depends
+    // on the length.
+    if (scene_.numerics.tutorial_intersect) ray.d = normalize(ray.d);
+    return trace_path(scene_, ray);
 }
 
 RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t stream) const {
