@@ -193,8 +193,9 @@ NB_MODULE(_core, m) {
         d["vertices"] = s.triangles.vertices.size();
         d["bvh_nodes"] = s.bvh.node_count();
         d["bvh_bytes"] = s.bvh.bytes();
-        d["triangle_bytes"] = s.triangles.vertices.size() * sizeof(Vec3) +
-                              (s.triangles.indices.size() + s.triangles.group.size()) * 4;
+        d["triangle_bytes"] =
+            (s.triangles.vertices.size() + s.triangles.normals.size()) * sizeof(Vec3) +
+            (s.triangles.indices.size() + s.triangles.group.size()) * 4;
         d["lights"] = s.lights.size();
         return d;
     });

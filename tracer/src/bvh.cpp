@@ -191,6 +191,7 @@ void Bvh::build(TriangleSet &tris) {
     if (b.order.empty()) {
         tris.indices.clear();
         tris.group.clear();
+        tris.normals.clear();
         return;
     }
     b.build(0, int(b.order.size()), 0);
@@ -203,6 +204,7 @@ void Bvh::build(TriangleSet &tris) {
     }
     tris.indices.swap(indices);
     tris.group.swap(group);
+    tris.compute_normals();
     // The built tree as nodes holding their children's boxes; a lone leaf as no node.
     const BuildNode &root = b.nodes[0];
     for (int a = 0; a < 3; ++a) root_lo_[a] = root.lo[a], root_hi_[a] = root.hi[a];

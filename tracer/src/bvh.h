@@ -36,7 +36,7 @@ class Bvh {
     // Cost of one box test against one triangle test, in the SAH (Wald 2007 uses ~1).
     static constexpr double kTraversalCost = 1.0;
 
-    // Reorders `tris` into leaf order and builds the tree over them.
+    // Reorders `tris` into leaf order, computes their normals and builds the tree.
     void build(TriangleSet &tris);
 
     // Nearest triangle hit in range, never triangle `skip_tri`; `tri` receives its index.

@@ -67,14 +67,23 @@ struct TriangleSet {
     std::vector<int32_t> indices;  // 3 per triangle
     std::vector<int32_t> group;    // per triangle, into `groups`
     std::vector<TriangleGroup> groups;
+    std::vector<Vec3> normals;  // per triangle, from compute_normals()
 
     size_t size() const { return group.size(); }
     Vec3 vertex(size_t tri, int corner) const { return vertices[indices[3 * tri + corner]]; }
 
-    Vec3 normal(size_t tri) const {
-        Vec3 v0 = vertex(tri, 0);
-        return normalize(cross(vertex(tri, 1) - v0, vertex(tri, 2) - v0));
+    // The unit normal (v2 - v1) x (v3 - v1) of every triangle, stored once: a hit
+    // on a triangle needs it twice and would otherwise pay a square root and a
+    // division for it each time, on the path to every shadow ray.
+    void compute_normals() {
+        normals.resize(size());
+        for (size_t tri = 0; tri < size(); ++tri) {
+            Vec3 v0 = vertex(tri, 0);
+            normals[tri] = normalize(cross(vertex(tri, 1) - v0, vertex(tri, 2) - v0));
+        }
     }
+
+    Vec3 normal(size_t tri) const { return normals[tri]; }
 
     // Moves a point onto the triangle's plane.
     Vec3 project(size_t tri, Vec3 p) const {
