@@ -26,30 +26,68 @@ bool hit(const InfiniteCylinder &c, const Ray &ray, Interval range, double &t) {
                      : c.intersect(ray, range, t);
 }
 
-// Nearest hit among the analytic primitives and the triangles, by kind.
+// Finite cylinders have no tutorial version, and their hits a part (side or cap).
+template <bool kTutorial>
+bool hit(const FiniteCylinder &c, const Ray &ray, Interval range, double &t) {
+    return c.intersect(ray, range, t);
+}
+
+template <bool kTutorial, typename Prim>
+bool hit_part(const Prim &p, const Ray &ray, Interval range, double &t, int &part) {
+    part = 0;
+    return hit<kTutorial>(p, ray, range, t);
+}
+
+template <bool kTutorial>
+bool hit_part(const FiniteCylinder &c, const Ray &ray, Interval range, double &t, int &part) {
+    return c.intersect_part(ray, range, t, part);
+}
+
+// The index in kind `kind`'s array that a query skips, or -1.
+int skipped(PrimRef skip, int kind) { return skip.kind == kind ? skip.index : -1; }
+
+// The nearest hit in one kind's array, shrinking `range.hi` to it. The array's
+// data and size are read once: the writes through `hit_ref` could otherwise
+// alias them and reload them on every iteration.
+template <bool kTutorial, typename Prim>
+bool nearest_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ray &ray,
+                Interval &range, PrimRef &hit_ref) {
+    const Prim *p = prims.data();
+    const int n = int(prims.size()), skip_index = skipped(skip, kind);
+    bool found = false;
+    for (int i = 0; i < n; ++i) {
+        double t;
+        int part;
+        if (i != skip_index && hit_part<kTutorial>(p[i], ray, range, t, part))
+            range.hi = t, hit_ref = {kind, i, part}, found = true;
+    }
+    return found;
+}
+
+// Whether any primitive of one kind's array blocks the ray.
+template <bool kTutorial, typename Prim>
+bool any_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ray &ray,
+            Interval range) {
+    const Prim *p = prims.data();
+    const int n = int(prims.size()), skip_index = skipped(skip, kind);
+    for (int i = 0; i < n; ++i) {
+        double t;
+        if (i != skip_index && hit<kTutorial>(p[i], ray, range, t)) return true;
+    }
+    return false;
+}
+
+// Nearest hit among the analytic primitives and the triangles, kind by kind.
 template <bool kTutorial>
 bool intersect_kinds(const Scene &s, const Ray &ray, Interval range, double &t_hit,
                      PrimRef &hit_ref, PrimRef skip) {
-    bool found = false;
-    double t;
-    // Each kind's array in turn; `range.hi` shrinks to the nearest hit so far.
-    for (int i = 0; i < int(s.spheres.size()); ++i)
-        if (!skip.is(kSphere, i) && hit<kTutorial>(s.spheres[i], ray, range, t))
-            range.hi = t, hit_ref = {kSphere, i, 0}, found = true;
-    for (int i = 0; i < int(s.planes.size()); ++i)
-        if (!skip.is(kPlane, i) && hit<kTutorial>(s.planes[i], ray, range, t))
-            range.hi = t, hit_ref = {kPlane, i, 0}, found = true;
-    for (int i = 0; i < int(s.infinite_cylinders.size()); ++i)
-        if (!skip.is(kCylinderInfinite, i) &&
-            hit<kTutorial>(s.infinite_cylinders[i], ray, range, t))
-            range.hi = t, hit_ref = {kCylinderInfinite, i, 0}, found = true;
-    for (int i = 0; i < int(s.finite_cylinders.size()); ++i) {
-        int part;
-        if (!skip.is(kCylinderFinite, i) &&
-            s.finite_cylinders[i].intersect_part(ray, range, t, part))
-            range.hi = t, hit_ref = {kCylinderFinite, i, part}, found = true;
-    }
+    bool found = nearest_of<kTutorial>(s.spheres, kSphere, skip, ray, range, hit_ref);
+    found |= nearest_of<kTutorial>(s.planes, kPlane, skip, ray, range, hit_ref);
+    found |=
+        nearest_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite, skip, ray, range, hit_ref);
+    found |= nearest_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, hit_ref);
     int tri;
+    double t;
     int skip_tri = skip.kind == kTriangle || skip.kind == kMesh ? skip.index : -1;
     if (s.bvh.intersect(s.triangles, ray, range, s.triangle_test, skip_tri, t, tri))
         range.hi = t, hit_ref = {s.triangles.groups[s.triangles.group[tri]].kind, tri, 0},
@@ -58,27 +96,19 @@ bool intersect_kinds(const Scene &s, const Ray &ray, Interval range, double &t_h
     return found;
 }
 
-// Whether anything blocks the ray, by kind; a planted fault may ignore one kind.
+// Whether anything blocks the ray, kind by kind; a planted fault may ignore one kind.
 template <bool kTutorial>
 bool occluded_kinds(const Scene &s, const Ray &ray, Interval range, PrimRef skip,
                     bool clear_of_triangles) {
-    double t;
-    int ignore = s.faults.shadow_ignores_kind;
-    if (ignore != kSphere)
-        for (int i = 0; i < int(s.spheres.size()); ++i)
-            if (!skip.is(kSphere, i) && hit<kTutorial>(s.spheres[i], ray, range, t)) return true;
-    if (ignore != kPlane)
-        for (int i = 0; i < int(s.planes.size()); ++i)
-            if (!skip.is(kPlane, i) && hit<kTutorial>(s.planes[i], ray, range, t)) return true;
-    if (ignore != kCylinderInfinite)
-        for (int i = 0; i < int(s.infinite_cylinders.size()); ++i)
-            if (!skip.is(kCylinderInfinite, i) &&
-                hit<kTutorial>(s.infinite_cylinders[i], ray, range, t))
-                return true;
-    if (ignore != kCylinderFinite)
-        for (int i = 0; i < int(s.finite_cylinders.size()); ++i)
-            if (!skip.is(kCylinderFinite, i) && s.finite_cylinders[i].intersect(ray, range, t))
-                return true;
+    const int ignore = s.faults.shadow_ignores_kind;
+    if (ignore != kSphere && any_of<kTutorial>(s.spheres, kSphere, skip, ray, range)) return true;
+    if (ignore != kPlane && any_of<kTutorial>(s.planes, kPlane, skip, ray, range)) return true;
+    if (ignore != kCylinderInfinite &&
+        any_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite, skip, ray, range))
+        return true;
+    if (ignore != kCylinderFinite &&
+        any_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range))
+        return true;
     if (clear_of_triangles) return false;
     int skip_tri = skip.kind == kTriangle || skip.kind == kMesh ? skip.index : -1;
     return s.bvh.occluded(s.triangles, ray, range, s.triangle_test, skip_tri, ignore);
