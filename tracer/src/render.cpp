@@ -133,26 +133,29 @@ PathRecord RenderJob::trace_point(double fx, double fy) const {
 }
 
 RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t stream) const {
-    const uint64_t pixel = uint64_t(y) * scene_.camera.width + x;
+    const uint64_t key = pixel_key(scene_.settings.seed, uint64_t(y) * scene_.camera.width + x);
     const int central = (strata / 2) * strata + strata / 2;  // stratum nearest the centre
     PixelSum sum;
     // Sample s covers stratum (s % n, s / n), jittered within it; the samples are
-    // summed in a fixed order so the result never depends on scheduling.
-    for (int s = 0; s < strata * strata; ++s) {
-        double u, v;
-        jitter(scene_.settings.seed, pixel, stream + uint64_t(s), u, v);
-        PathRecord rec =
-            trace_point(x + ((s % strata) + u) / strata, y + ((s / strata) + v) / strata);
-        sum.radiance += rec.radiance;
-        sum.rays += rec.rays;
-        if (rec.first.kind >= 0) sum.kinds |= uint8_t(1u << rec.first.kind);
-        if (s == central) sum.object = rec.first_object;
-        sum.shadowed |= rec.shadowed;
-        sum.reflected = sum.reflected || rec.reflected;
-        if (s == 0) sum.signature = rec.signature;
-        sum.uniform = sum.uniform && rec.signature == sum.signature;
-        sum.lo = min(sum.lo, rec.radiance), sum.hi = max(sum.hi, rec.radiance);
-    }
+    // summed in a fixed order so the result never depends on scheduling. Scaling
+    // by 1 / n is the division exactly where n is a power of two (spp 1, 4, 16,
+    // 64, 256) and within an ulp elsewhere, without a division per sample.
+    const double width = 1.0 / strata;
+    for (int s = 0, sy = 0; sy < strata; ++sy)
+        for (int sx = 0; sx < strata; ++sx, ++s) {
+            double u, v;
+            jitter(key, stream + uint64_t(s), u, v);
+            PathRecord rec = trace_point(x + (sx + u) * width, y + (sy + v) * width);
+            sum.radiance += rec.radiance;
+            sum.rays += rec.rays;
+            if (rec.first.kind >= 0) sum.kinds |= uint8_t(1u << rec.first.kind);
+            if (s == central) sum.object = rec.first_object;
+            sum.shadowed |= rec.shadowed;
+            sum.reflected = sum.reflected || rec.reflected;
+            if (s == 0) sum.signature = rec.signature;
+            sum.uniform = sum.uniform && rec.signature == sum.signature;
+            sum.lo = min(sum.lo, rec.radiance), sum.hi = max(sum.hi, rec.radiance);
+        }
     return sum;
 }
 

@@ -16,9 +16,12 @@ inline uint64_t mix64(uint64_t z) {
 // Uniform double in [0, 1) from the top 53 bits.
 inline double to_unit(uint64_t bits) { return double(bits >> 11) * 0x1.0p-53; }
 
-// The jitter (u, v) in [0, 1)^2 for one sample of one pixel.
-inline void jitter(uint64_t seed, uint64_t pixel, uint64_t sample, double &u, double &v) {
-    uint64_t h = mix64(mix64(mix64(seed) ^ pixel) ^ sample);
+// The key of one pixel's random stream, computed once for all its samples.
+inline uint64_t pixel_key(uint64_t seed, uint64_t pixel) { return mix64(mix64(seed) ^ pixel); }
+
+// The jitter (u, v) in [0, 1)^2 for one sample of the pixel with that key.
+inline void jitter(uint64_t key, uint64_t sample, double &u, double &v) {
+    uint64_t h = mix64(key ^ sample);
     u = to_unit(h);
     v = to_unit(mix64(h));
 }
