@@ -118,28 +118,15 @@ bool occluded_kinds(const Scene &s, const Ray &ray, Interval range, PrimRef skip
 
 bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit,
                       PrimRef skip) const {
-    if (!shapes.empty()) {
-        // Object-oriented dispatch: one virtual call per primitive (shape.h).
-        bool found = false;
-        double t;
-        PrimRef h;
-        for (const auto &shape : shapes)
-            if (shape->intersect(*this, ray, range, skip, t, h))
-                range.hi = t, hit = h, found = true;
-        if (found) t_hit = range.hi;
-        return found;
-    }
+    if (!shapes.empty()) return intersect_shapes(*this, ray, range, t_hit, hit, skip);
     return numerics.tutorial_intersect
                ? intersect_kinds<true>(*this, ray, range, t_hit, hit, skip)
                : intersect_kinds<false>(*this, ray, range, t_hit, hit, skip);
 }
 
-bool Scene::occluded(const Ray &ray, Interval range, PrimRef skip, bool clear_of_triangles) const {
-    if (!shapes.empty()) {
-        for (const auto &shape : shapes)
-            if (shape->occluded(*this, ray, range, skip, clear_of_triangles)) return true;
-        return false;
-    }
+bool Scene::occluded(const Ray &ray, const Interval &range, PrimRef skip,
+                     bool clear_of_triangles) const {
+    if (!shapes.empty()) return occluded_shapes(*this, ray, range, skip, clear_of_triangles);
     return numerics.tutorial_intersect
                ? occluded_kinds<true>(*this, ray, range, skip, clear_of_triangles)
                : occluded_kinds<false>(*this, ray, range, skip, clear_of_triangles);

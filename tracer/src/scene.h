@@ -118,7 +118,10 @@ struct Scene {
 
     // Whether anything but `skip` blocks the ray within range (any hit, not the
     // nearest); with `clear_of_triangles`, triangles are known not to (see below).
-    bool occluded(const Ray &ray, Interval range, PrimRef skip = {},
+    // The range comes by reference: passed by value (two registers), GCC stored
+    // its halves apart and reloaded them as one, a failed store-to-load forward
+    // on every shadow ray (perf: a third of this function's samples on it).
+    bool occluded(const Ray &ray, const Interval &range, PrimRef skip = {},
                   bool clear_of_triangles = false) const;
 
     // Whether a segment leaving a front face of `from` (shading normal n) towards a

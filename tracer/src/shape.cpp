@@ -71,6 +71,24 @@ void add_each(std::vector<std::shared_ptr<const Shape>> &shapes, const std::vect
 
 }  // namespace
 
+bool intersect_shapes(const Scene &scene, const Ray &ray, Interval range, double &t_hit,
+                      PrimRef &hit, PrimRef skip) {
+    bool found = false;
+    double t;
+    PrimRef h;
+    for (const auto &shape : scene.shapes)
+        if (shape->intersect(scene, ray, range, skip, t, h)) range.hi = t, hit = h, found = true;
+    if (found) t_hit = range.hi;
+    return found;
+}
+
+bool occluded_shapes(const Scene &scene, const Ray &ray, Interval range, PrimRef skip,
+                     bool clear_of_triangles) {
+    for (const auto &shape : scene.shapes)
+        if (shape->occluded(scene, ray, range, skip, clear_of_triangles)) return true;
+    return false;
+}
+
 std::vector<std::shared_ptr<const Shape>> make_shapes(const Scene &scene) {
     std::vector<std::shared_ptr<const Shape>> shapes;
     add_each<AnalyticShape<Sphere, kSphere>>(shapes, scene.spheres);

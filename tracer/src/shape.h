@@ -30,4 +30,11 @@ class Shape {
 // and give the same image.
 std::vector<std::shared_ptr<const Shape>> make_shapes(const Scene &scene);
 
+// Scene::intersect and Scene::occluded through scene.shapes, one virtual call per
+// primitive, kept out of them so the kind loops' code stays as if it were absent.
+TRACER_NOINLINE bool intersect_shapes(const Scene &scene, const Ray &ray, Interval range,
+                                      double &t_hit, PrimRef &hit, PrimRef skip);
+TRACER_NOINLINE bool occluded_shapes(const Scene &scene, const Ray &ray, Interval range,
+                                     PrimRef skip, bool clear_of_triangles);
+
 }  // namespace tracer

@@ -6,10 +6,13 @@
 
 // Forced inline where the compiler would otherwise call it: a Vec3 argument (24
 // bytes) travels through the stack in a call, which costs more than the body.
+// TRACER_NOINLINE keeps a function out of its callers.
 #if defined(__GNUC__)
 #define TRACER_INLINE inline __attribute__((always_inline))
+#define TRACER_NOINLINE __attribute__((noinline))
 #else
 #define TRACER_INLINE inline
+#define TRACER_NOINLINE
 #endif
 
 namespace tracer {
