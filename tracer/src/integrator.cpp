@@ -46,15 +46,15 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
 
 }  // namespace
 
-PathRecord trace_path(const Scene &scene, Ray ray) {
+PathRecord trace_path(const Scene &scene, const Ray &camera_ray) {
     PathRecord rec;
     Vec3 throughput{1, 1, 1};
-    Spawned next{ray, {0.0, kInfinity}, {}};
+    Spawned next{camera_ray, {0.0, kInfinity}, {}};
     for (int depth = 0;; ++depth) {
         // Step 1: nearest hit; a miss returns the background (after a reflection too).
         double t;
         PrimRef hit;
-        ray = next.ray;
+        const Ray ray = next.ray;
         ++rec.rays;
         if (!scene.intersect(ray, next.range, t, hit, next.skip)) {
             rec.radiance += throughput * scene.settings.background;

@@ -22,6 +22,8 @@ struct PathRecord {
     uint32_t rays = 0;  // rays traced: the camera ray, shadow rays, reflected rays
 };
 
-PathRecord trace_path(const Scene &scene, Ray ray);
+// (The ray by reference: passed by value, GCC built its 48 bytes on the stack in
+// pieces and reloaded them in others, a failed store forward per sample.)
+PathRecord trace_path(const Scene &scene, const Ray &camera_ray);
 
 }  // namespace tracer
