@@ -69,29 +69,24 @@ bool render(const Scene &s, int threads, std::vector<float> &image) {
     return true;
 }
 
-// The SSE2 slab tests and the scalar ones agree, and the two-box test agrees with
-// the one-box test on each box, on random boxes and rays and on the NaN cases:
-// origins exactly on a slab of a box the ray runs parallel to, with +0 and -0
-// direction components. Returns the number of disagreements.
+// The SSE2 slab test and the scalar one agree, on hits and entry distances, on
+// random boxes and rays and on the NaN cases: origins exactly on a slab of a box
+// the ray runs parallel to, with +0 and -0 direction components. Returns the
+// number of disagreements.
 int slab_disagreements() {
-    const float lo[3] = {-1.0f, 0.0f, 2.0f}, hi[3] = {1.0f, 0.5f, 3.0f};
-    const float lo2[3][2] = {{-1.0f, 0.5f}, {0.0f, -1.0f}, {2.0f, 2.0f}};
-    const float hi2[3][2] = {{1.0f, 1.0f}, {0.5f, 0.0f}, {3.0f, 2.5f}};
+    const float lo[3][2] = {{-1.0f, 0.5f}, {0.0f, -1.0f}, {2.0f, 2.0f}};
+    const float hi[3][2] = {{1.0f, 1.0f}, {0.5f, 0.0f}, {3.0f, 2.5f}};
     const double edges[] = {-1.0, 0.0, 0.5, 1.0, 2.0, 3.0, -0.0, 0.25};
     const double dirs[] = {0.0, -0.0, 1.0, -1.0, 0.3, -2.5};
     int bad = 0;
     auto check = [&](Vec3 o, Vec3 d, Interval range) {
         SlabRay r(Ray{o, d});
-        if (slab_hit(lo, hi, r, range) != slab_hit_scalar(lo, hi, r, range)) ++bad;
         double entry[2], entry_scalar[2];
-        int hits = slab_hit_pair(lo2, hi2, r, range, entry);
-        if (hits != slab_hit_pair_scalar(lo2, hi2, r, range, entry_scalar)) ++bad;
-        for (int k = 0; k < 2; ++k) {
-            const float box_lo[3] = {lo2[0][k], lo2[1][k], lo2[2][k]};
-            const float box_hi[3] = {hi2[0][k], hi2[1][k], hi2[2][k]};
-            if (bool(hits & (1 << k)) != slab_hit_scalar(box_lo, box_hi, r, range)) ++bad;
+        if (slab_hit_pair(lo, hi, r, range, entry) !=
+            slab_hit_pair_scalar(lo, hi, r, range, entry_scalar))
+            ++bad;
+        for (int k = 0; k < 2; ++k)
             if (entry[k] != entry_scalar[k]) ++bad;
-        }
     };
     for (double ox : edges)
         for (double oy : edges)

@@ -207,7 +207,8 @@ void Bvh::build(TriangleSet &tris) {
     tris.compute_normals();
     // The built tree as nodes holding their children's boxes; a lone leaf as no node.
     const BuildNode &root = b.nodes[0];
-    for (int a = 0; a < 3; ++a) root_lo_[a] = root.lo[a], root_hi_[a] = root.hi[a];
+    for (int a = 0; a < 3; ++a)
+        for (int k = 0; k < 2; ++k) root_lo_[a][k] = root.lo[a], root_hi_[a][k] = root.hi[a];
     if (root.count > 0)
         root_count_ = root.count;
     else
@@ -253,7 +254,8 @@ bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, Tri
         return found;
     }
     const SlabRay slab_ray(ray);
-    if (!slab_hit(root_lo_, root_hi_, slab_ray, range)) return false;
+    double root_entry[2];
+    if (!slab_hit_pair(root_lo_, root_hi_, slab_ray, range, root_entry)) return false;
     const ShearedRay sheared(ray);
     // Children whose boxes the ray meets wait on the stack with their entry
     // distance; one is skipped once a nearer hit has been found. That is the test

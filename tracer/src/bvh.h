@@ -64,8 +64,8 @@ class Bvh {
                    int count, Interval &range, TriangleTest test, int skip_tri, int skip_kind,
                    int &tri, bool &found) const;
 
-    std::vector<BvhNode> nodes_;  // empty when the root is a leaf
-    float root_lo_[3] = {}, root_hi_[3] = {};
+    std::vector<BvhNode> nodes_;                     // empty when the root is a leaf
+    float root_lo_[3][2] = {}, root_hi_[3][2] = {};  // the root's box, in both lanes
     int root_count_ = 0;    // triangles in the root when it is a leaf, else 0
     BoundingSphere bound_;  // around the root's box: most rays miss a small mesh outright
 };
