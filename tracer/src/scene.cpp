@@ -1,50 +1,11 @@
 #include "scene.h"
 
+#include "primitive_hit.h"
 #include "shape.h"
-#include "tutorial.h"
 
 namespace tracer {
 
 namespace {
-
-// One analytic primitive's test, robust or the tutorial's: chosen once per ray
-// (kTutorial), so the robust tests inline into the loops below.
-template <bool kTutorial>
-bool hit(const Sphere &p, const Ray &ray, Interval range, double &t) {
-    return kTutorial ? tutorial::sphere(ray, p.center, p.radius, range, t)
-                     : p.intersect(ray, range, t);
-}
-
-template <bool kTutorial>
-bool hit(const Plane &p, const Ray &ray, Interval range, double &t) {
-    return kTutorial ? tutorial::plane(ray, p.n, p.d, range, t) : p.intersect(ray, range, t);
-}
-
-template <bool kTutorial>
-bool hit(const InfiniteCylinder &c, const Ray &ray, Interval range, double &t) {
-    return kTutorial ? tutorial::cylinder(ray, c.center, c.radius, c.axis, range, t)
-                     : c.intersect(ray, range, t);
-}
-
-// Finite cylinders have no tutorial version, and their hits a part (side or cap).
-template <bool kTutorial>
-bool hit(const FiniteCylinder &c, const Ray &ray, Interval range, double &t) {
-    return c.intersect(ray, range, t);
-}
-
-template <bool kTutorial, typename Prim>
-bool hit_part(const Prim &p, const Ray &ray, Interval range, double &t, int &part) {
-    part = 0;
-    return hit<kTutorial>(p, ray, range, t);
-}
-
-template <bool kTutorial>
-bool hit_part(const FiniteCylinder &c, const Ray &ray, Interval range, double &t, int &part) {
-    return c.intersect_part(ray, range, t, part);
-}
-
-// The index in kind `kind`'s array that a query skips, or -1.
-int skipped(PrimRef skip, int kind) { return skip.kind == kind ? skip.index : -1; }
 
 // The nearest hit in one kind's array, shrinking `range.hi` to it. The array's
 // data and size are read once: the writes through `hit_ref` could otherwise
@@ -53,7 +14,7 @@ template <bool kTutorial, typename Prim>
 bool nearest_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ray &ray,
                 Interval &range, PrimRef &hit_ref) {
     const Prim *p = prims.data();
-    const int n = int(prims.size()), skip_index = skipped(skip, kind);
+    const int n = int(prims.size()), skip_index = skip.index_in(kind);
     bool found = false;
     for (int i = 0; i < n; ++i) {
         double t;
@@ -69,7 +30,7 @@ template <bool kTutorial, typename Prim>
 bool any_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ray &ray,
             Interval range) {
     const Prim *p = prims.data();
-    const int n = int(prims.size()), skip_index = skipped(skip, kind);
+    const int n = int(prims.size()), skip_index = skip.index_in(kind);
     for (int i = 0; i < n; ++i) {
         double t;
         if (i != skip_index && hit<kTutorial>(p[i], ray, range, t)) return true;
@@ -88,8 +49,7 @@ bool intersect_kinds(const Scene &s, const Ray &ray, Interval range, double &t_h
     found |= nearest_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, hit_ref);
     int tri;
     double t;
-    int skip_tri = skip.kind == kTriangle || skip.kind == kMesh ? skip.index : -1;
-    if (s.bvh.intersect(s.triangles, ray, range, s.triangle_test, skip_tri, t, tri))
+    if (s.bvh.intersect(s.triangles, ray, range, s.triangle_test, skip.triangle_index(), t, tri))
         range.hi = t, hit_ref = {s.triangles.groups[s.triangles.group[tri]].kind, tri, 0},
         found = true;
     if (found) t_hit = range.hi;
@@ -110,8 +70,7 @@ bool occluded_kinds(const Scene &s, const Ray &ray, Interval range, PrimRef skip
         any_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range))
         return true;
     if (clear_of_triangles) return false;
-    int skip_tri = skip.kind == kTriangle || skip.kind == kMesh ? skip.index : -1;
-    return s.bvh.occluded(s.triangles, ray, range, s.triangle_test, skip_tri, ignore);
+    return s.bvh.occluded(s.triangles, ray, range, s.triangle_test, skip.triangle_index(), ignore);
 }
 
 }  // namespace

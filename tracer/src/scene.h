@@ -61,6 +61,10 @@ struct PrimRef {
     int part = 0;
 
     bool is(int k, int i) const { return kind == k && index == i; }
+    // Its index in kind k's array, or -1 if it is not of kind k.
+    int index_in(int k) const { return kind == k ? index : -1; }
+    // Its index among the triangles (explicit or in meshes), or -1.
+    int triangle_index() const { return kind == kTriangle || kind == kMesh ? index : -1; }
 };
 
 // How spawned rays (shadow and reflection) leave a surface.

@@ -1,19 +1,10 @@
 #include "shape.h"
 
+#include "primitive_hit.h"
+
 namespace tracer {
 
 namespace {
-
-// The nearest hit and the part it is on: finite cylinders have sides and caps.
-template <typename Geometry>
-bool hit_part(const Geometry &g, const Ray &ray, Interval range, double &t, int &part) {
-    part = 0;
-    return g.intersect(ray, range, t);
-}
-
-bool hit_part(const FiniteCylinder &c, const Ray &ray, Interval range, double &t, int &part) {
-    return c.intersect_part(ray, range, t, part);
-}
 
 // An analytic primitive owning a copy of its geometry, as an object would.
 template <typename Geometry, int kKind>
@@ -24,7 +15,7 @@ class AnalyticShape final : public Shape {
     bool intersect(const Scene &, const Ray &ray, Interval range, PrimRef skip, double &t,
                    PrimRef &hit) const override {
         int part;
-        if (skip.is(kKind, index_) || !hit_part(g_, ray, range, t, part)) return false;
+        if (skip.is(kKind, index_) || !hit_part<false>(g_, ray, range, t, part)) return false;
         hit = {kKind, index_, part};
         return true;
     }
@@ -32,7 +23,7 @@ class AnalyticShape final : public Shape {
     bool occluded(const Scene &, const Ray &ray, Interval range, PrimRef skip,
                   bool) const override {
         double t;
-        return !skip.is(kKind, index_) && g_.intersect(ray, range, t);
+        return !skip.is(kKind, index_) && hit<false>(g_, ray, range, t);
     }
 
   private:
@@ -46,7 +37,8 @@ class TrianglesShape final : public Shape {
     bool intersect(const Scene &s, const Ray &ray, Interval range, PrimRef skip, double &t,
                    PrimRef &hit) const override {
         int tri;
-        if (!s.bvh.intersect(s.triangles, ray, range, s.triangle_test, skip_triangle(skip), t, tri))
+        if (!s.bvh.intersect(s.triangles, ray, range, s.triangle_test, skip.triangle_index(), t,
+                             tri))
             return false;
         hit = {s.triangles.groups[s.triangles.group[tri]].kind, tri, 0};
         return true;
@@ -55,12 +47,7 @@ class TrianglesShape final : public Shape {
     bool occluded(const Scene &s, const Ray &ray, Interval range, PrimRef skip,
                   bool clear_of_triangles) const override {
         return !clear_of_triangles &&
-               s.bvh.occluded(s.triangles, ray, range, s.triangle_test, skip_triangle(skip), -1);
-    }
-
-  private:
-    static int skip_triangle(PrimRef skip) {
-        return skip.kind == kTriangle || skip.kind == kMesh ? skip.index : -1;
+               s.bvh.occluded(s.triangles, ray, range, s.triangle_test, skip.triangle_index(), -1);
     }
 };
 
