@@ -71,7 +71,7 @@ struct FiniteCylinder {
     double height;  // |p1 - p0|
     double radius;
     bool caps;
-    BoundingSphere bound;  // centre mid-axis, radius^2 = radius^2 + height^2 / 4
+    BoundingSphere bound;  // centre mid-axis, radius sqrt(radius^2 + height^2 / 4)
 
     // The cylinder of `radius` from p0 to p1 (distinct points), with its frame and bound.
     static FiniteCylinder between(Vec3 p0, Vec3 p1, double radius, bool caps) {
