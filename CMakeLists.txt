@@ -14,6 +14,7 @@ find_package(nanobind CONFIG REQUIRED)
 # The core is plain C++: a static library that a C++ test could link alone.
 add_library(tracer_core STATIC
   tracer/src/bvh.cpp
+  tracer/src/direction_grid.cpp
   tracer/src/scene.cpp
   tracer/src/integrator.cpp
   tracer/src/queries.cpp

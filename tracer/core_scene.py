@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Collection, Iterable
 
 import numpy as np
 
@@ -44,7 +44,7 @@ def build_core_scene(
     faults: Iterable[str] = (),
     numerics: str = "robust",
     adaptive: bool = False,
-    specialise: bool = True,
+    specialise: bool | Collection[str] = True,
     dispatch: str = "kind",
 ) -> _core.Scene:
     """The core's copy of `scene`, rendered at `spp` (default: the scene's) with `seed`.
@@ -132,9 +132,10 @@ def build_core_scene(
                     plan.shadow_rays,
                     dispatch == "virtual",
                     plan.mesh_behind_facets,
+                    plan.direction_grids,
                 ]
             ],
-            11,
+            12,
         ),
         core_faults(faults),
     )

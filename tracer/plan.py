@@ -6,20 +6,28 @@ shadow rays are traced; where the scene's triangles are one mesh lying behind
 each of its facets (a convex mesh), shadow rays leaving its front faces skip
 its BVH; a scene without reflective materials traces no
 reflected rays; triangles go into a BVH, analytic primitives are tested in a
-flat loop by kind. `tracer render --explain` prints the plan.
+flat loop by kind; camera and shadow rays test only the bounded primitives that
+lie in their direction from the camera or their light (direction grids, the
+core's direction_grid.h). `tracer render --explain` prints the plan.
 """
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass
 
 from .convexity import lies_behind_its_facets
+from .numerics import numerics_flags
 from .scene import FiniteCylinder, InfiniteCylinder, Mesh, Plane, Scene, Sphere, Triangle
 
 # A lone object of these kinds cannot occlude a light from a point of its own
 # front side: each is convex, or flat, or (an open finite cylinder) a subset of
 # a convex surface whose inside is a one-sided back face.
 _SELF_UNSHADOWED = (Sphere, Plane, InfiniteCylinder, FiniteCylinder, Triangle)
+
+# The most spheres and finite cylinders a direction grid takes (the core's
+# DirectionGrid::kMaxPrimitives): its build tests each in each of its 6144 cells.
+GRID_MAX_PRIMITIVES = 64
 
 
 @dataclass(frozen=True)
@@ -33,14 +41,24 @@ class Plan:
     # Shadow rays leaving the mesh's front faces skip its triangles (convexity.py).
     mesh_behind_facets: bool = False
     precision: str = "double"
+    # Camera and shadow rays test only the bounded primitives in their direction.
+    direction_grids: bool = False
+    grid_reason: str = ""
 
 
-def make_plan(scene: Scene, specialise: bool = True) -> Plan:
-    """The plan for `scene`; `specialise=False` turns every specialisation off (for the bench)."""
+# The specialisations by name, for turning one off at a time (the bench does).
+SPECIALISATIONS = ("no-shadow-rays", "mesh-behind-facets", "direction-grids")
+
+
+def make_plan(scene: Scene, specialise: bool | Collection[str] = True) -> Plan:
+    """The plan for `scene`. `specialise` is True (every specialisation the scene
+    allows), False (none) or the names of those allowed (`SPECIALISATIONS`): the
+    bench turns them off to measure them."""
+    allowed = _allowed(specialise)
     objects = scene.objects
     lone = objects[0] if len(objects) == 1 else None
-    if not specialise:
-        shadow, why = True, "specialisations off"
+    if "no-shadow-rays" not in allowed:
+        shadow, why = True, "specialisation off"
     elif lone is not None and isinstance(lone, _SELF_UNSHADOWED):
         if scene.material_of(lone).two_sided:
             shadow, why = True, "the only object is two-sided: its back can shadow its front"
@@ -61,8 +79,46 @@ def make_plan(scene: Scene, specialise: bool = True) -> Plan:
         if isinstance(o, Mesh | Triangle)
     )
     analytic = sum(not isinstance(o, Mesh | Triangle) for o in objects)
-    behind = specialise and shadow and _sole_mesh_behind_its_facets(objects)
-    return Plan(shadow, why, reflection, reason, analytic, triangles, behind)
+    behind = "mesh-behind-facets" in allowed and shadow and _sole_mesh_behind_its_facets(objects)
+    grids, grid_why = _direction_grids(objects, "direction-grids" in allowed)
+    return Plan(
+        shadow,
+        why,
+        reflection,
+        reason,
+        analytic,
+        triangles,
+        behind,
+        direction_grids=grids,
+        grid_reason=grid_why,
+    )
+
+
+def _allowed(specialise: bool | Collection[str]) -> frozenset[str]:
+    if specialise is True or specialise is False:
+        return frozenset(SPECIALISATIONS if specialise else ())
+    names = frozenset(specialise)
+    if unknown := names - set(SPECIALISATIONS):
+        raise ValueError(
+            f"unknown specialisation {sorted(unknown)[0]!r}; expected some of "
+            + ", ".join(SPECIALISATIONS)
+        )
+    return names
+
+
+def _direction_grids(objects, specialise: bool) -> tuple[bool, str]:
+    """Whether camera and shadow rays look their candidates up by direction, and why."""
+    bounded = sum(isinstance(o, Sphere | FiniteCylinder) for o in objects)
+    has_triangles = any(isinstance(o, Mesh | Triangle) for o in objects)
+    if not specialise:
+        return False, "specialisation off"
+    if bounded > GRID_MAX_PRIMITIVES:
+        return False, f"{bounded} spheres and finite cylinders, over {GRID_MAX_PRIMITIVES}"
+    if not bounded and not has_triangles:
+        return False, "nothing bounded to cull: planes and infinite cylinders only"
+    return True, f"{bounded} spheres and finite cylinders" + (
+        " and the triangles' BVH" if has_triangles else ""
+    )
 
 
 def _sole_mesh_behind_its_facets(objects) -> bool:
@@ -73,6 +129,17 @@ def _sole_mesh_behind_its_facets(objects) -> bool:
     if isinstance(meshes[0], Triangle):
         return True  # flat
     return lies_behind_its_facets(meshes[0].vertices, meshes[0].faces)
+
+
+def _grid_line(plan: Plan, numerics: str) -> str:
+    if plan.direction_grids and numerics_flags(numerics)[0]:
+        return "direction grids: none, the tutorial's float tests can hit outside a bound"
+    if not plan.direction_grids:
+        return f"direction grids: none, {plan.grid_reason}"
+    return (
+        "direction grids: camera and shadow rays test only what lies in their direction "
+        f"({plan.grid_reason}; planes and infinite cylinders always)"
+    )
 
 
 def explain(plan: Plan, adaptive: bool, numerics: str, threads: int | None) -> list[str]:
@@ -91,6 +158,7 @@ def explain(plan: Plan, adaptive: bool, numerics: str, threads: int | None) -> l
         + plan.shadow_reason,
         ("reflected rays: traced, " if plan.reflection else "reflected rays: none, ")
         + plan.reflection_reason,
+        _grid_line(plan, numerics),
         "sampling: "
         + (
             "adaptive (pilot at pixel corners and centres, a quarter of the spp beside "

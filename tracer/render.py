@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Collection, Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -82,7 +82,7 @@ def render(
     progress: Callable[[float], None] | None = None,
     numerics: str = "robust",
     adaptive: bool = False,
-    specialise: bool = True,
+    specialise: bool | Collection[str] = True,
     dispatch: str = "kind",
 ) -> RenderResult:
     """Render `scene` with the tracer.
@@ -98,7 +98,8 @@ def render(
     adaptive : trace a pilot at every pixel corner and centre, keep its quadrature
         where the pixel and its neighbours saw one surface and light set, and the
         full spp only elsewhere (edges, shadow boundaries, steep gradients).
-    specialise : drop work the scene cannot need (`tracer.plan`); off only to measure it.
+    specialise : drop work the scene cannot need (`tracer.plan`): True, False, or the
+        names allowed (`tracer.plan.SPECIALISATIONS`); less only to measure it.
     dispatch : "kind" (default) or "virtual": intersection through virtual calls on
         one object per primitive, the same image, only to measure what it costs.
 

@@ -2,10 +2,13 @@
 // and valgrind: every primitive kind, a mesh in a BVH, every numerics mode, a
 // multi-threaded render with reflections, and batch queries. Exits non-zero when
 // an image is not finite or two thread counts disagree.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 
+#include "direction_grid.h"
+#include "offset.h"
 #include "queries.h"
 #include "render.h"
 #include "sampler.h"
@@ -103,16 +106,24 @@ int slab_disagreements() {
     return bad;
 }
 
+// Uniform numbers in [0, 1) and unit vectors (not uniform on the sphere: enough
+// for directions in every octant), from a seed.
+struct Random {
+    uint64_t z;
+    double next() { return to_unit(z = mix64(z)); }
+    Vec3 unit() {
+        Vec3 v{next() - 0.5, next() - 0.5, next() - 0.5};
+        return normalize(v);
+    }
+};
+
 // A bounding sphere rejects only rays that the shape's own test misses: rays
 // grazing a sphere of the same size and a finite cylinder inside it, from origins
 // up to 1e6 away. Returns the number of rejected rays that the shape's test hits.
 int bound_violations() {
-    uint64_t z = 7;
-    auto next = [&] { return to_unit(z = mix64(z)); };
-    auto unit = [&] {
-        Vec3 v{next() - 0.5, next() - 0.5, next() - 0.5};
-        return normalize(v);
-    };
+    Random random{7};
+    auto next = [&] { return random.next(); };
+    auto unit = [&] { return random.unit(); };
     int bad = 0;
     for (int i = 0; i < 200000; ++i) {
         const double scale = std::pow(10.0, 6.0 * next()),
@@ -137,6 +148,73 @@ int bound_violations() {
         int part;
         bool culled = !c.intersect_part(ray, range, t, part);
         if (culled && unbounded.intersect_part(ray, range, t, part)) ++bad;
+    }
+    return bad;
+}
+
+// Direction grids (direction_grid.h) must list every primitive a ray of the cell
+// can hit. Around each of 100 apexes, 64 spheres are set tangent to a cell edge
+// (or a face edge) on one side or the other, within 1e-16..1e-9 of their radius,
+// and rays from the apex (camera rays) and segments ending there (shadow rays)
+// graze them at the tangent point, passing to either side by 1e-16..1e-10 of
+// their length. Returns the number of rays that hit a sphere their cell leaves out.
+int grid_violations() {
+    Random random{11};
+    auto next = [&] { return random.next(); };
+    auto unit = [&] { return random.unit(); };
+    auto axis = [](int a, double x) {
+        Vec3 v{0, 0, 0};
+        (a == 0 ? v.x : a == 1 ? v.y : v.z) = x;
+        return v;
+    };
+    auto lists = [](const Candidates &c, int sphere) {
+        return std::find(c.spheres, c.spheres + c.sphere_count, sphere) !=
+               c.spheres + c.sphere_count;
+    };
+    const int n = DirectionGrid::kCells, spheres = DirectionGrid::kMaxPrimitives;
+    int bad = 0;
+    for (int k = 0; k < 100; ++k) {
+        const Vec3 apex = unit() * std::pow(10.0, 4.0 * next() - 1.0);
+        std::vector<BoundingSphere> bounds;
+        std::vector<Vec3> along(spheres), across(spheres);
+        for (int j = 0; j < spheres; ++j) {
+            // Step 1: an edge of a cell in face coordinates, u = -1 + 2 b / n, a
+            // direction on it, and the normal of the edge's plane through the apex.
+            const int face = int(6 * next()) % 6, a = face / 2, b = int((n + 1) * next()) % (n + 1);
+            const double s = face % 2 ? -1.0 : 1.0, ub = -1.0 + 2.0 * b / n, v = 2.0 * next() - 1.0;
+            along[j] = normalize(axis(a, s) + axis((a + 1) % 3, ub) + axis((a + 2) % 3, v));
+            across[j] = normalize(axis((a + 1) % 3, 1.0) - axis(a, s * ub));
+            // Step 2: a sphere tangent to that plane, on either side.
+            const double far = std::pow(10.0, 3.0 * next() - 1.0);
+            const double radius = far * std::pow(10.0, -3.0 * next() - 0.3);
+            const double side = next() < 0.5 ? -1.0 : 1.0;
+            const double gap = std::pow(10.0, -16.0 + 7.0 * next()) * (next() < 0.5 ? -1.0 : 1.0);
+            bounds.push_back(
+                {apex + along[j] * far + across[j] * (side * radius * (1.0 + gap)), radius});
+        }
+        const DirectionGrid from(apex, bounds, {}, nullptr, false);
+        const DirectionGrid to(apex, bounds, {}, nullptr, true);
+        for (int j = 0; j < spheres; ++j) {
+            const Sphere sphere = Sphere::at(bounds[j].center, bounds[j].radius);
+            const double far = length(bounds[j].center - apex);
+            for (int r = 0; r < 10; ++r) {
+                // Step 3: a ray along the edge, nudged to either side.
+                const double nudge =
+                    std::pow(10.0, -16.0 + 6.0 * next()) * (next() < 0.5 ? -1.0 : 1.0);
+                const Vec3 d = (along[j] + across[j] * nudge) * (0.5 + next());
+                Candidates only;
+                double t;
+                if (from.candidates(d, only) && !lists(only, j) &&
+                    sphere.intersect({apex, d}, {0.0, kInfinity}, t))
+                    ++bad;
+                // Step 4: a shadow segment from beyond the sphere, ending at the apex.
+                const Vec3 o = apex + d * (far * (2.0 + 8.0 * next()) / length(d));
+                const Ray shadow{o, apex - o};
+                if (to.candidates(-shadow.d, only) && !lists(only, j) &&
+                    sphere.intersect(shadow, {0.0, kShadowSegmentEnd}, t))
+                    ++bad;
+            }
+        }
     }
     return bad;
 }
@@ -175,6 +253,17 @@ int main() {
         if (one.size() != three.size() || std::memcmp(one.data(), three.data(), one.size() * 4))
             ++failures, std::puts("adaptive: thread counts disagree");
     }
+    // Direction grids (direction_grid.h) leave the image as it is.
+    {
+        Scene s = make_scene({});
+        std::vector<float> all, listed;
+        render(s, 2, all);
+        s.settings.direction_grids = true;
+        s.build_direction_grids();
+        if (s.camera_grid.empty() || !render(s, 2, listed) || listed.size() != all.size() ||
+            std::memcmp(all.data(), listed.data(), all.size() * 4))
+            ++failures, std::puts("direction grids change the image");
+    }
     // Virtual dispatch (shape.h) gives the same image as dispatch by kind.
     {
         Scene s = make_scene({});
@@ -195,6 +284,7 @@ int main() {
         job.cancel();
     }
     if (int bad = bound_violations()) ++failures, std::printf("bounds reject hits: %d\n", bad);
+    if (int bad = grid_violations()) ++failures, std::printf("grids leave out hits: %d\n", bad);
     if (int bad = slab_disagreements()) ++failures, std::printf("slab tests disagree: %d\n", bad);
     std::printf("core smoke: %s\n", failures ? "FAILED" : "ok");
     return failures ? 1 : 0;

@@ -49,3 +49,39 @@ def test_no_reflective_material_means_no_reflected_rays():
     assert not plan.reflection
     assert not tracer.render(scene, spp=1).reflected.any()
     assert np.isfinite(tracer.render(scene, spp=1).image).all()
+
+
+def _masks(result) -> bytes:
+    return b"".join(
+        np.ascontiguousarray(a).tobytes()
+        for a in (result.image, result.object, result.kinds, result.shadowed, result.reflected)
+    )
+
+
+def test_direction_grids_leave_every_scene_the_same_bytes():
+    # Camera and shadow rays test only the bounded primitives in their direction
+    # (the core's direction_grid.h); a primitive left out must be one no ray of the
+    # cell could hit, so every image and mask is unchanged, the hard cases (far
+    # from the origin, tiny far spheres, an occluder near its light) included.
+    paths = sorted(SCENES.glob("*.toml")) + sorted((SCENES / "bench").glob("*.toml"))
+    gridded = 0
+    for path in paths:
+        scene = tracer.load_scene(path)
+        plan = tracer.make_plan(scene)
+        gridded += plan.direction_grids
+        listed = tracer.render(scene, spp=1, threads=2)
+        full = tracer.render(scene, spp=1, threads=2, specialise=False)
+        assert _masks(listed) == _masks(full), path.name
+    assert gridded >= 20  # the scenes with spheres, finite cylinders or triangles
+
+
+def test_direction_grids_are_explained_and_stay_off_where_they_cannot_hold():
+    scene = tracer.load_scene(SCENES / "shadows-every-kind.toml")
+    plan = tracer.make_plan(scene)
+    assert plan.direction_grids
+    line = next(x for x in tracer.explain(plan, False, "robust", None) if "direction" in x)
+    assert "test only what lies in their direction" in line
+    tutorial = tracer.explain(plan, False, "tutorial", None)
+    assert any("direction grids: none, the tutorial" in x for x in tutorial)
+    assert not tracer.make_plan(tracer.load_scene(SCENES / "plane-floor.toml")).direction_grids
+    assert not tracer.make_plan(scene, specialise=False).direction_grids

@@ -52,6 +52,7 @@ class Bvh {
         return nodes_.empty() ? (root_count_ > 0) : 2 * nodes_.size() + 1;
     }
     size_t bytes() const { return nodes_.size() * sizeof(BvhNode); }
+    const BoundingSphere &bound() const { return bound_; }  // of every triangle
 
   private:
     template <bool kAnyHit>

@@ -30,7 +30,12 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
         if (scene.settings.shadow_rays) {
             Spawned shadow = spawn_segment(scene, hit, p, n, light.position);
             ++rays;
-            if (scene.occluded(shadow.ray, shadow.range, shadow.skip, shadow.clear_of_triangles)) {
+            // Every segment ends at the light: its grid lists what can lie on it.
+            Candidates only;
+            const bool listed = scene.light_grids.size() > size_t(i) &&
+                                scene.light_grids[i].candidates(-shadow.ray.d, only);
+            if (scene.occluded(shadow.ray, shadow.range, shadow.skip, shadow.clear_of_triangles,
+                               listed ? &only : nullptr)) {
                 shadowed |= 1u << i;
                 continue;
             }
@@ -56,7 +61,10 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray) {
         PrimRef hit;
         const Ray ray = next.ray;
         ++rec.rays;
-        if (!scene.intersect(ray, next.range, t, hit, next.skip)) {
+        // Camera rays start at the camera: its grid lists what they can meet.
+        Candidates only;
+        const bool listed = depth == 0 && scene.camera_grid.candidates(ray.d, only);
+        if (!scene.intersect(ray, next.range, t, hit, next.skip, listed ? &only : nullptr)) {
             rec.radiance += throughput * scene.settings.background;
             rec.signature = mix64(rec.signature ^ 0x5bd1e995u);  // the miss, as a last event
             return rec;

@@ -1,5 +1,7 @@
 #include "scene.h"
 
+#include <type_traits>
+
 #include "primitive_hit.h"
 #include "shape.h"
 
@@ -7,16 +9,31 @@ namespace tracer {
 
 namespace {
 
-// The nearest hit in one kind's array, shrinking `range.hi` to it. The array's
-// data and size are read once: the writes through `hit_ref` could otherwise
-// alias them and reload them on every iteration.
-template <bool kTutorial, typename Prim>
+// The indices a kind loop visits: all of an array's, or a grid cell's list.
+struct Every {
+    int n;
+    int size() const { return n; }
+    int operator[](int k) const { return k; }
+};
+struct Listed {
+    const int32_t *ids;
+    int n;
+    int size() const { return n; }
+    int operator[](int k) const { return ids[k]; }
+};
+
+// The nearest hit among one kind's primitives `which`, shrinking `range.hi` to
+// it. The array's data is read once: the writes through `hit_ref` could
+// otherwise alias it and reload it on every iteration.
+template <bool kTutorial, typename Prim, typename Ids = Every>
 bool nearest_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ray &ray,
-                Interval &range, PrimRef &hit_ref) {
+                Interval &range, PrimRef &hit_ref, Ids which = {}) {
     const Prim *p = prims.data();
-    const int n = int(prims.size()), skip_index = skip.index_in(kind);
+    if constexpr (std::is_same_v<Ids, Every>) which.n = int(prims.size());
+    const int n = which.size(), skip_index = skip.index_in(kind);
     bool found = false;
-    for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n; ++k) {
+        const int i = which[k];
         double t;
         int part;
         if (i != skip_index && hit_part<kTutorial>(p[i], ray, range, t, part))
@@ -25,31 +42,48 @@ bool nearest_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ra
     return found;
 }
 
-// Whether any primitive of one kind's array blocks the ray.
-template <bool kTutorial, typename Prim>
-bool any_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ray &ray,
-            Interval range) {
+// Whether any of one kind's primitives `which` blocks the ray.
+template <bool kTutorial, typename Prim, typename Ids = Every>
+bool any_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ray &ray, Interval range,
+            Ids which = {}) {
     const Prim *p = prims.data();
-    const int n = int(prims.size()), skip_index = skip.index_in(kind);
-    for (int i = 0; i < n; ++i) {
+    if constexpr (std::is_same_v<Ids, Every>) which.n = int(prims.size());
+    const int n = which.size(), skip_index = skip.index_in(kind);
+    for (int k = 0; k < n; ++k) {
+        const int i = which[k];
         double t;
         if (i != skip_index && hit<kTutorial>(p[i], ray, range, t)) return true;
     }
     return false;
 }
 
+// The bounded primitives a query visits: every one, or a grid cell's candidates.
+template <typename Ids>
+struct Bounded {
+    Ids spheres, cylinders;
+    bool triangles;
+};
+
+Bounded<Every> every() { return {{0}, {0}, true}; }
+Bounded<Listed> listed(const Candidates &c) {
+    return {{c.spheres, c.sphere_count}, {c.cylinders, c.cylinder_count}, c.triangles};
+}
+
 // Nearest hit among the analytic primitives and the triangles, kind by kind.
-template <bool kTutorial>
+template <bool kTutorial, typename Ids>
 bool intersect_kinds(const Scene &s, const Ray &ray, Interval range, double &t_hit,
-                     PrimRef &hit_ref, PrimRef skip) {
-    bool found = nearest_of<kTutorial>(s.spheres, kSphere, skip, ray, range, hit_ref);
+                     PrimRef &hit_ref, PrimRef skip, Bounded<Ids> which) {
+    bool found =
+        nearest_of<kTutorial>(s.spheres, kSphere, skip, ray, range, hit_ref, which.spheres);
     found |= nearest_of<kTutorial>(s.planes, kPlane, skip, ray, range, hit_ref);
     found |=
         nearest_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite, skip, ray, range, hit_ref);
-    found |= nearest_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, hit_ref);
+    found |= nearest_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, hit_ref,
+                                   which.cylinders);
     int tri;
     double t;
-    if (s.bvh.intersect(s.triangles, ray, range, s.triangle_test, skip.triangle_index(), t, tri))
+    if (which.triangles &&
+        s.bvh.intersect(s.triangles, ray, range, s.triangle_test, skip.triangle_index(), t, tri))
         range.hi = t, hit_ref = {s.triangles.groups[s.triangles.group[tri]].kind, tri, 0},
         found = true;
     if (found) t_hit = range.hi;
@@ -57,38 +91,59 @@ bool intersect_kinds(const Scene &s, const Ray &ray, Interval range, double &t_h
 }
 
 // Whether anything blocks the ray, kind by kind; a planted fault may ignore one kind.
-template <bool kTutorial>
+template <bool kTutorial, typename Ids>
 bool occluded_kinds(const Scene &s, const Ray &ray, Interval range, PrimRef skip,
-                    bool clear_of_triangles) {
+                    bool clear_of_triangles, Bounded<Ids> which) {
     const int ignore = s.faults.shadow_ignores_kind;
-    if (ignore != kSphere && any_of<kTutorial>(s.spheres, kSphere, skip, ray, range)) return true;
+    if (ignore != kSphere && any_of<kTutorial>(s.spheres, kSphere, skip, ray, range, which.spheres))
+        return true;
     if (ignore != kPlane && any_of<kTutorial>(s.planes, kPlane, skip, ray, range)) return true;
     if (ignore != kCylinderInfinite &&
         any_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite, skip, ray, range))
         return true;
     if (ignore != kCylinderFinite &&
-        any_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range))
+        any_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, which.cylinders))
         return true;
-    if (clear_of_triangles) return false;
+    if (clear_of_triangles || !which.triangles) return false;
     return s.bvh.occluded(s.triangles, ray, range, s.triangle_test, skip.triangle_index(), ignore);
 }
 
 }  // namespace
 
-bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit,
-                      PrimRef skip) const {
+// Candidates come only from grids, which exist only with the robust tests and
+// without virtual dispatch (build_direction_grids).
+bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit, PrimRef skip,
+                      const Candidates *only) const {
+    if (only) return intersect_kinds<false>(*this, ray, range, t_hit, hit, skip, listed(*only));
     if (!shapes.empty()) return intersect_shapes(*this, ray, range, t_hit, hit, skip);
     return numerics.tutorial_intersect
-               ? intersect_kinds<true>(*this, ray, range, t_hit, hit, skip)
-               : intersect_kinds<false>(*this, ray, range, t_hit, hit, skip);
+               ? intersect_kinds<true>(*this, ray, range, t_hit, hit, skip, every())
+               : intersect_kinds<false>(*this, ray, range, t_hit, hit, skip, every());
 }
 
-bool Scene::occluded(const Ray &ray, const Interval &range, PrimRef skip,
-                     bool clear_of_triangles) const {
+bool Scene::occluded(const Ray &ray, const Interval &range, PrimRef skip, bool clear_of_triangles,
+                     const Candidates *only) const {
+    if (only)
+        return occluded_kinds<false>(*this, ray, range, skip, clear_of_triangles, listed(*only));
     if (!shapes.empty()) return occluded_shapes(*this, ray, range, skip, clear_of_triangles);
     return numerics.tutorial_intersect
-               ? occluded_kinds<true>(*this, ray, range, skip, clear_of_triangles)
-               : occluded_kinds<false>(*this, ray, range, skip, clear_of_triangles);
+               ? occluded_kinds<true>(*this, ray, range, skip, clear_of_triangles, every())
+               : occluded_kinds<false>(*this, ray, range, skip, clear_of_triangles, every());
+}
+
+void Scene::build_direction_grids() {
+    camera_grid = {};
+    light_grids.clear();
+    if (!settings.direction_grids || numerics.tutorial_intersect || settings.virtual_dispatch)
+        return;
+    if (int(spheres.size() + finite_cylinders.size()) > DirectionGrid::kMaxPrimitives) return;
+    std::vector<BoundingSphere> sphere_bounds, cylinder_bounds;
+    for (const Sphere &p : spheres) sphere_bounds.push_back({p.center, p.radius});
+    for (const FiniteCylinder &c : finite_cylinders) cylinder_bounds.push_back(c.bound);
+    const BoundingSphere *tri = triangles.size() == 0 ? nullptr : &bvh.bound();
+    camera_grid = DirectionGrid(camera.position, sphere_bounds, cylinder_bounds, tri, false);
+    for (const PointLight &light : lights)
+        light_grids.emplace_back(light.position, sphere_bounds, cylinder_bounds, tri, true);
 }
 
 bool Scene::triangles_behind(PrimRef from, Vec3 n) const {

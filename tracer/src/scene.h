@@ -10,6 +10,7 @@
 #include "bvh.h"
 #include "camera.h"
 #include "cylinder.h"
+#include "direction_grid.h"
 #include "faults.h"
 #include "plane.h"
 #include "sphere.h"
@@ -51,6 +52,9 @@ struct Settings {
     // The triangles are one mesh lying behind each of its facets (plan.py): a shadow
     // ray leaving one of its front faces cannot meet it.
     bool triangles_behind_facets = false;
+    // Camera and shadow rays test only the bounded primitives in their direction
+    // (direction_grid.h); plan.py says when.
+    bool direction_grids = false;
 };
 
 // Which primitive a hit is on: its kind, its index within that kind's array and,
@@ -107,6 +111,14 @@ struct Scene {
     Faults faults;
     // With settings.virtual_dispatch, the primitives again as Shape objects (shape.h).
     std::vector<std::shared_ptr<const Shape>> shapes;
+    // With settings.direction_grids: candidates by direction from the camera, and
+    // towards each light (empty grids otherwise: every lookup then fails).
+    DirectionGrid camera_grid;
+    std::vector<DirectionGrid> light_grids;
+
+    // Builds the grids where settings.direction_grids asks for them and the robust
+    // tests run (the tutorial's float tests can hit outside a bound's slack).
+    void build_direction_grids();
 
     PrimInfo info_of(PrimRef ref) const {
         if (ref.kind == kTriangle || ref.kind == kMesh) {
@@ -117,8 +129,9 @@ struct Scene {
     }
 
     // Nearest hit in range, never on primitive `skip`; returns false on a miss.
-    bool intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit,
-                   PrimRef skip = {}) const;
+    // With `only`, the bounded primitives tested are those it lists (a grid cell's).
+    bool intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit, PrimRef skip = {},
+                   const Candidates *only = nullptr) const;
 
     // Whether anything but `skip` blocks the ray within range (any hit, not the
     // nearest); with `clear_of_triangles`, triangles are known not to (see below).
@@ -126,7 +139,7 @@ struct Scene {
     // its halves apart and reloaded them as one, a failed store-to-load forward
     // on every shadow ray (perf: a third of this function's samples on it).
     bool occluded(const Ray &ray, const Interval &range, PrimRef skip = {},
-                  bool clear_of_triangles = false) const;
+                  bool clear_of_triangles = false, const Candidates *only = nullptr) const;
 
     // Whether a segment leaving a front face of `from` (shading normal n) towards a
     // point in front of it is clear of every triangle: `from` is a face of the

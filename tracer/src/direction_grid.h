@@ -1,0 +1,101 @@
+// Candidate primitives by direction from one point, for the rays that all pass
+// through it: camera rays start at the camera, and every shadow segment of a
+// light ends at that light. A cube map of cells around the point lists, per cell,
+// the bounded primitives (spheres, finite cylinders, the triangles' BVH) whose
+// bounding sphere reaches into the cell's pyramid; a ray through the point in a
+// cell's direction can meet no other. This is Haines and Greenberg's light
+// buffer (1986), kept conservative: a primitive left out of a cell is one that
+// the double-precision test would have missed on every ray of the cell, so the
+// images do not change. Unbounded primitives (planes, infinite cylinders) are
+// never culled.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "bounding_sphere.h"
+
+namespace tracer {
+
+// One cell's candidates: `spheres` sphere indices from `first` in the grid's id
+// list, then `cylinders` finite-cylinder indices, and whether the BVH can be met.
+struct GridCell {
+    uint32_t first = 0;
+    uint16_t spheres = 0, cylinders = 0;
+    bool triangles = false;
+};
+
+// What a query tests of the bounded primitives: the listed spheres and finite
+// cylinders, and the triangles only if `triangles`.
+struct Candidates {
+    const int32_t *spheres, *cylinders;
+    int sphere_count, cylinder_count;
+    bool triangles;
+};
+
+class DirectionGrid {
+  public:
+    // Cells along each edge of a cube face: 6 x 32 x 32 cells of about 3 degrees.
+    static constexpr int kCells = 32;
+    // Each cell's edges are pushed out by this much in face coordinates (from -1 to
+    // 1), so that the rounding of a ray's cell lookup (a few 1e-16) always lands
+    // in a cell whose pyramid holds the ray.
+    static constexpr double kCellInflation = 1e-9;
+    // The most bounded analytic primitives a grid takes: its build tests each in
+    // every cell (6 x kCells^2), so past this many the build would cost more than
+    // a small render saves. tracer/plan.py reads the same bound.
+    static constexpr int kMaxPrimitives = 64;
+    // How far, relative to its length, a rounded shadow ray's end can lie from the
+    // light: o + (L - o) rounds once per component, sqrt(3) x 2^-53.
+    static constexpr double kEndRounding = 1.93e-16;
+
+    DirectionGrid() = default;
+
+    // The grid around `apex`. With `far_end`, rays end at the apex instead of
+    // starting there (shadow segments, d = apex - o rounded): a ray is then looked
+    // up only while the rounding of its end stays under half the cull margin.
+    DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spheres,
+                  const std::vector<BoundingSphere> &cylinders, const BoundingSphere *triangles,
+                  bool far_end);
+
+    bool empty() const { return cells_.empty(); }
+
+    // The candidates of the cell of direction d from the apex (for far-end grids,
+    // the ray's direction negated); false where the grid cannot vouch for the
+    // ray: an empty grid, a zero or non-finite direction, a ray too long for the
+    // cull margin.
+    bool candidates(Vec3 d, Candidates &out) const {
+        const GridCell *c = cell_of(d);
+        if (!c) return false;
+        const int32_t *ids = ids_.data() + c->first;
+        out = {ids, ids + c->spheres, c->spheres, c->cylinders, c->triangles};
+        return true;
+    }
+
+  private:
+    // Face 2a + (d_a < 0) for the dominant axis a; on it u runs along axis a + 1
+    // and v along a + 2 (mod 3), as cell_half_spaces (direction_grid.cpp) has them.
+    const GridCell *cell_of(Vec3 d) const {
+        const double ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
+        double m, du, dv;
+        int face;
+        if (ax >= ay && ax >= az)
+            m = ax, du = d.y, dv = d.z, face = d.x < 0.0;
+        else if (ay >= az)
+            m = ay, du = d.z, dv = d.x, face = 2 + (d.y < 0.0);
+        else
+            m = az, du = d.x, dv = d.y, face = 4 + (d.z < 0.0);
+        if (!(m > 0.0 && m <= max_span_)) return nullptr;
+        const double scale = 0.5 * kCells / m;
+        const double u = du * scale + 0.5 * kCells, v = dv * scale + 0.5 * kCells;
+        if (!(u >= 0.0 && u <= kCells && v >= 0.0 && v <= kCells)) return nullptr;  // NaN
+        const int iu = std::min(int(u), kCells - 1), iv = std::min(int(v), kCells - 1);
+        return &cells_[(face * kCells + iv) * kCells + iu];
+    }
+
+    std::vector<GridCell> cells_;
+    std::vector<int32_t> ids_;
+    double max_span_ = 0.0;  // largest |d|_inf a lookup vouches for; none in an empty grid
+};
+
+}  // namespace tracer
