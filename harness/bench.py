@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 import tracer
+from tracer.plan import SPECIALISATIONS
 
 from .metrics import compare_images
 
@@ -39,14 +40,23 @@ REPEATS = 3
 TARGET_ERRORS = (0.005, 0.05)
 # spp of the whole-process, thread-scaling and dispatch runs.
 PROCESS_SPP = 16
-# Suite scenes on which a specialisation applies, each timed with it on and off
-# (`tracer.plan`): the lone objects that need no shadow rays, and a convex mesh
-# whose own shadow rays skip its BVH.
+# Scenes on which a specialisation applies (`tracer.plan`), each timed with every
+# specialisation on and with all but that one: the lone objects that need no
+# shadow rays, a convex mesh whose own shadow rays skip its BVH, and direction
+# grids on the bench scenes without reflection (camera and shadow rays: the only
+# rays they serve).
 SPECIALISATION_SCENES = {
-    "no shadow rays (lone sphere)": "sphere-one-light.toml",
-    "no shadow rays (lone plane)": "plane-floor.toml",
-    "no shadow rays (lone infinite cylinder)": "cylinder-y.toml",
-    "shadow rays off a convex mesh skip it (icosphere)": "mesh-icosphere.toml",
+    "no shadow rays (lone sphere)": ("sphere-one-light.toml", "no-shadow-rays"),
+    "no shadow rays (lone plane)": ("plane-floor.toml", "no-shadow-rays"),
+    "no shadow rays (lone infinite cylinder)": ("cylinder-y.toml", "no-shadow-rays"),
+    "shadow rays off a convex mesh skip it (icosphere)": (
+        "mesh-icosphere.toml",
+        "mesh-behind-facets",
+    ),
+    "direction grids (two lights, five primitives)": (
+        "bench/two-lights-five-prims.toml",
+        "direction-grids",
+    ),
 }
 SPECIALISATION_SPP = 256
 
@@ -207,9 +217,14 @@ def _median(timed: Timed) -> float:
 
 
 def dispatch_seconds(scene: tracer.Scene, spp: int = PROCESS_SPP) -> dict[str, float]:
-    """The tutorial's claim: dispatch by kind against virtual calls, same image."""
+    """The tutorial's claim: dispatch by kind against virtual calls, same image and
+    the same rays tested against the same primitives: without specialisations, so
+    that neither has direction grids (virtual dispatch never does)."""
     runs = interleaved(
-        {d: lambda d=d: tracer.render(scene, spp=spp, dispatch=d) for d in ("kind", "virtual")}
+        {
+            d: lambda d=d: tracer.render(scene, spp=spp, dispatch=d, specialise=False)
+            for d in ("kind", "virtual")
+        }
     )
     return {name: _median(t) for name, t in runs.items()}
 
@@ -230,12 +245,13 @@ def specialisation_runs(spp: int = SPECIALISATION_SPP) -> list[dict]:
     """What each specialisation buys: seconds with it and without, and whether the
     image stayed the same bytes (it must)."""
     rows = []
-    for name, file in SPECIALISATION_SCENES.items():
+    for name, (file, specialisation) in SPECIALISATION_SCENES.items():
         scene = tracer.load_scene(BENCH_SCENES.parent / file)
+        others = frozenset(SPECIALISATIONS) - {specialisation}
         runs = interleaved(
             {
-                on: lambda on=on, s=scene: tracer.render(s, spp=spp, specialise=on)
-                for on in (True, False)
+                on: lambda allowed=allowed, s=scene: tracer.render(s, spp=spp, specialise=allowed)
+                for on, allowed in ((True, True), (False, others))
             }
         )
         on, off = runs[True].result, runs[False].result
