@@ -54,17 +54,23 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
 PathRecord trace_path(const Scene &scene, const Ray &camera_ray) {
     PathRecord rec;
     Vec3 throughput{1, 1, 1};
-    Spawned next{camera_ray, {0.0, kInfinity}, {}};
+    // The ray of each bounce: the camera's, read where the caller built it (a copy
+    // here was read back in wider pieces than it was written: a failed store
+    // forward per sample), then each reflected one.
+    const Ray *bounce = &camera_ray;
+    Interval range{0.0, kInfinity};
+    PrimRef skip;
+    Spawned next;
     for (int depth = 0;; ++depth) {
         // Step 1: nearest hit; a miss returns the background (after a reflection too).
         double t;
         PrimRef hit;
-        const Ray ray = next.ray;
+        const Ray &ray = *bounce;
         ++rec.rays;
         // Camera rays start at the camera: its grid lists what they can meet.
         Candidates only;
         const bool listed = depth == 0 && scene.camera_grid.candidates(ray.d, only);
-        if (!scene.intersect(ray, next.range, t, hit, next.skip, listed ? &only : nullptr)) {
+        if (!scene.intersect(ray, range, t, hit, skip, listed ? &only : nullptr)) {
             rec.radiance += throughput * scene.settings.background;
             rec.signature = mix64(rec.signature ^ 0x5bd1e995u);  // the miss, as a last event
             return rec;
@@ -100,6 +106,7 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray) {
         Vec3 r = scene.faults.unmirrored_reflection ? d : d - n * (2.0 * dot(d, n));
         throughput = throughput * m.mirror_color * m.k;
         next = spawn_towards(scene, hit, p, n, r);
+        bounce = &next.ray, range = next.range, skip = next.skip;
         rec.reflected = true;
     }
 }
