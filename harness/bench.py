@@ -3,12 +3,12 @@
 For each scene: a converged Mitsuba reference (cached); then the tracer at each
 spp (plain and adaptive) and Mitsuba at the same spp with its independent,
 stratified and multijitter samplers (and its stock `path` integrator where the
-scene has no reflection). Every run is timed warm (median of `REPEATS` after a
-warm-up; Mitsuba's JIT compilation, paid in the warm-up, is reported apart) and
-compared with the reference (Delta E mean / p99, SSIM). From the curves: the
-throughput at equal spp, and the speed-up at equal error, where the time each
-configuration needs to reach a target Delta E is interpolated on its log-log
-curve.
+scene has no reflection). Every run is timed warm (median of `REPEATS` rounds
+after a warm-up, more runs per round for the cheapest; Mitsuba's JIT compilation,
+paid in the warm-up, is reported apart) and compared with the reference (Delta E
+mean / p99, SSIM). From the curves: the throughput at equal spp, and the speed-up
+at equal error, where the time each configuration needs to reach a target Delta E
+is interpolated on its log-log curve.
 """
 
 from __future__ import annotations
@@ -36,6 +36,14 @@ SPPS = (1, 4, 16, 64, 256)
 MITSUBA_SAMPLERS = ("independent", "stratified", "multijitter")
 # Timed runs after the warm-up; the median is reported.
 REPEATS = 3
+# On the curves, a render whose warm-up took less than this runs again within
+# each round until the round has given it this long, up to CHEAP_RUNS_PER_ROUND
+# times: the cheapest points (the tracer's adaptive ones, 0.05..0.6 s) are those
+# a moment's noise on a shared machine moves most, and the equal-error speed-up
+# rests on them (mirrors-and-mesh at Delta E 0.005 read x8.2, x11.2 and x13.5 in
+# three runs of three).
+CHEAP_ROUND_SECONDS = 0.5
+CHEAP_RUNS_PER_ROUND = 3
 # Target errors of the equal-error speed-up: near-converged, and the default gate.
 TARGET_ERRORS = (0.005, 0.05)
 # spp of the whole-process, thread-scaling and dispatch runs.
@@ -68,7 +76,7 @@ class Run:
     renderer: str  # "tracer", "tracer-adaptive", "mitsuba-<sampler>", "mitsuba-path"
     spp: int
     mean_spp: float
-    seconds: float  # warm: the median of REPEATS
+    seconds: float  # warm: the median of the timed runs
     seconds_all: tuple[float, ...]
     compile_seconds: float | None  # Mitsuba's JIT compilation, in the warm-up
     delta_e_mean: float
@@ -185,7 +193,8 @@ def curve_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int]) 
     pixels = scene.camera.width * scene.camera.height
     runs = []
     for spp in spps:
-        for name, timed in interleaved(_renders_at(scene, spp)).items():
+        renders = _renders_at(scene, spp)
+        for name, timed in interleaved(renders, round_seconds=CHEAP_ROUND_SECONDS).items():
             runs.append(_run(name, spp, timed, reference, pixels))
     order = [
         "tracer",
@@ -197,19 +206,35 @@ def curve_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int]) 
 
 
 def interleaved(
-    renders: dict[str, Callable[[], object]], repeats: int = REPEATS
+    renders: dict[str, Callable[[], object]],
+    repeats: int = REPEATS,
+    round_seconds: float = 0.0,
 ) -> dict[str, Timed]:
     """`_timed` for several renders at once, after one warm-up each, the renders
-    taking turns so that a slow spell of a shared machine falls on all of them alike."""
-    warmups = {name: render() for name, render in renders.items()}
+    taking turns so that a slow spell of a shared machine falls on all of them alike.
+    With `round_seconds`, a render whose warm-up was quicker runs several times in
+    each round (`runs_per_round`), so its median comes from more runs."""
+    warmups, runs = {}, {}
+    for name, render in renders.items():
+        start = time.perf_counter()
+        warmups[name] = render()
+        runs[name] = runs_per_round(time.perf_counter() - start, round_seconds)
     results = dict(warmups)
     times: dict[str, list[float]] = {name: [] for name in renders}
     for _ in range(repeats):
         for name, render in renders.items():
-            start = time.perf_counter()
-            results[name] = render()
-            times[name].append(time.perf_counter() - start)
+            for _ in range(runs[name]):
+                start = time.perf_counter()
+                results[name] = render()
+                times[name].append(time.perf_counter() - start)
     return {name: Timed(warmups[name], results[name], times[name]) for name in renders}
+
+
+def runs_per_round(warmup_seconds: float, round_seconds: float) -> int:
+    """Runs of a render per round: enough to fill `round_seconds`, 1 to CHEAP_RUNS_PER_ROUND."""
+    if round_seconds <= 0.0 or warmup_seconds >= round_seconds:
+        return 1
+    return min(CHEAP_RUNS_PER_ROUND, math.ceil(round_seconds / max(warmup_seconds, 1e-6)))
 
 
 def _median(timed: Timed) -> float:

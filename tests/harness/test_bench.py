@@ -65,6 +65,16 @@ def test_interleaved_warms_up_then_alternates_and_keeps_the_results():
     assert (runs["a"].warmup, runs["a"].result, runs["b"].result) == (1, 7, 8)
 
 
+def test_cheap_renders_run_more_often_per_round_and_slow_ones_once():
+    from harness.bench import CHEAP_ROUND_SECONDS, CHEAP_RUNS_PER_ROUND, runs_per_round
+
+    assert runs_per_round(2.0, CHEAP_ROUND_SECONDS) == 1
+    assert runs_per_round(CHEAP_ROUND_SECONDS / 2.5, CHEAP_ROUND_SECONDS) == 3
+    assert runs_per_round(CHEAP_ROUND_SECONDS / 1.5, CHEAP_ROUND_SECONDS) == 2
+    assert runs_per_round(1e-9, CHEAP_ROUND_SECONDS) == CHEAP_RUNS_PER_ROUND
+    assert runs_per_round(1e-9, 0.0) == 1
+
+
 def test_curves_take_turns_at_each_spp_and_come_back_grouped(monkeypatch):
     import types
 
@@ -87,8 +97,11 @@ def test_curves_take_turns_at_each_spp_and_come_back_grouped(monkeypatch):
     monkeypatch.setattr(bench, "_errors", lambda image, reference: (0.1, 0.2, 0.9))
     scene = types.SimpleNamespace(camera=types.SimpleNamespace(width=2, height=3))
     runs = bench.curve_runs(scene, np.zeros(1), [1, 4])
-    # Per spp: one warm-up each, then REPEATS rounds, the two renderers alternating.
-    per_spp = [("tracer", 1), ("mitsuba-stratified", 1)] * (1 + bench.REPEATS)
+    # Per spp: one warm-up each, then REPEATS rounds, the two renderers alternating;
+    # these instant renders are the cheapest kind, run CHEAP_RUNS_PER_ROUND times a round.
+    cheap = bench.CHEAP_RUNS_PER_ROUND
+    rounds = ([("tracer", 1)] * cheap + [("mitsuba-stratified", 1)] * cheap) * bench.REPEATS
+    per_spp = [("tracer", 1), ("mitsuba-stratified", 1)] + rounds
     assert calls == per_spp + [(n, 4) for n, _ in per_spp]
     assert [(r.renderer, r.spp) for r in runs] == [
         ("tracer", 1),
