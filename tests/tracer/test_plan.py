@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import tracer
 
@@ -85,3 +86,13 @@ def test_direction_grids_are_explained_and_stay_off_where_they_cannot_hold():
     assert any("direction grids: none, the tutorial" in x for x in tutorial)
     assert not tracer.make_plan(tracer.load_scene(SCENES / "plane-floor.toml")).direction_grids
     assert not tracer.make_plan(scene, specialise=False).direction_grids
+
+
+def test_specialisations_turn_off_one_at_a_time_by_name():
+    scene = tracer.load_scene(SCENES / "sphere-one-light.toml")
+    others = set(tracer.plan.SPECIALISATIONS) - {"direction-grids"}
+    plan = tracer.make_plan(scene, specialise=others)
+    assert not plan.direction_grids and not plan.shadow_rays
+    assert tracer.make_plan(scene, specialise={"direction-grids"}).shadow_rays
+    with pytest.raises(ValueError, match="unknown specialisation 'bvh'"):
+        tracer.make_plan(scene, specialise={"bvh"})
