@@ -15,13 +15,19 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
                   uint32_t &shadowed, uint32_t &rays) {
     Vec3 sum;
     const Faults &f = scene.faults;
-    for (int i = 0; i < int(scene.lights.size()); ++i) {
-        const PointLight &light = scene.lights[i];
+    // The arrays are read once: the compiler cannot tell that the stores below
+    // leave them alone, and took their sizes afresh on every light.
+    const PointLight *lights = scene.lights.data();
+    const int count = int(scene.lights.size());
+    const DirectionGrid *grids = scene.light_grids.empty() ? nullptr : scene.light_grids.data();
+    // A light closer to the surface than a spawned ray's offset sits on it: its
+    // distance is floored there, so 1 / r^2 stays finite (a light at the hit point
+    // would otherwise give infinite radiance).
+    const double floor = kRelativeOffset * std::max(1.0, max_abs_component(p));
+    uint32_t blocked = 0, traced = 0;
+    for (int i = 0; i < count; ++i) {
+        const PointLight &light = lights[i];
         Vec3 to_light = light.position - p;
-        // A light closer to the surface than a spawned ray's offset sits on it: its
-        // distance is floored there, so 1 / r^2 stays finite (a light at the hit point
-        // would otherwise give infinite radiance).
-        double floor = kRelativeOffset * std::max(1.0, max_abs_component(p));
         double r2 = std::max(dot(to_light, to_light), floor * floor);
         double cos_theta = dot(n, to_light) / std::sqrt(r2);
         if (!(cos_theta > 0.0)) continue;  // facing away: no light, no shadow ray
@@ -29,14 +35,13 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
         // light, unless the scene holds nothing that could block it.
         if (scene.settings.shadow_rays) {
             Spawned shadow = spawn_segment(scene, hit, p, n, light.position);
-            ++rays;
+            ++traced;
             // Every segment ends at the light: its grid lists what can lie on it.
             Candidates only;
-            const bool listed = scene.light_grids.size() > size_t(i) &&
-                                scene.light_grids[i].candidates(-shadow.ray.d, only);
+            const bool listed = grids && grids[i].candidates(-shadow.ray.d, only);
             if (scene.occluded(shadow.ray, shadow.range, shadow.skip, shadow.clear_of_triangles,
                                listed ? &only : nullptr)) {
-                shadowed |= 1u << i;
+                blocked |= 1u << i;
                 continue;
             }
         }
@@ -46,6 +51,7 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
             falloff = f.no_inverse_square ? 1.0 / M_PI : 1.0 / (M_PI * r2);
         sum += light.intensity * (cos_theta * falloff * f.light_scale);
     }
+    shadowed |= blocked, rays += traced;
     return sum * m.color * (1.0 - m.k);
 }
 
