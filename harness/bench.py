@@ -51,8 +51,8 @@ PROCESS_SPP = 16
 # Scenes on which a specialisation applies (`tracer.plan`), each timed with every
 # specialisation on and with all but that one: the lone objects that need no
 # shadow rays, a convex mesh whose own shadow rays skip its BVH, and direction
-# grids on the bench scenes without reflection (camera and shadow rays: the only
-# rays they serve).
+# grids on the bench scene without reflection (camera and shadow rays, the only
+# rays they serve, are all its rays).
 SPECIALISATION_SCENES = {
     "no shadow rays (lone sphere)": ("sphere-one-light.toml", "no-shadow-rays"),
     "no shadow rays (lone plane)": ("plane-floor.toml", "no-shadow-rays"),

@@ -162,11 +162,6 @@ int grid_violations() {
     Random random{11};
     auto next = [&] { return random.next(); };
     auto unit = [&] { return random.unit(); };
-    auto axis = [](int a, double x) {
-        Vec3 v{0, 0, 0};
-        (a == 0 ? v.x : a == 1 ? v.y : v.z) = x;
-        return v;
-    };
     auto lists = [](const Candidates &c, int sphere) {
         return std::find(c.spheres, c.spheres + c.sphere_count, sphere) !=
                c.spheres + c.sphere_count;
@@ -182,8 +177,9 @@ int grid_violations() {
             // direction on it, and the normal of the edge's plane through the apex.
             const int face = int(6 * next()) % 6, a = face / 2, b = int((n + 1) * next()) % (n + 1);
             const double s = face % 2 ? -1.0 : 1.0, ub = -1.0 + 2.0 * b / n, v = 2.0 * next() - 1.0;
-            along[j] = normalize(axis(a, s) + axis((a + 1) % 3, ub) + axis((a + 2) % 3, v));
-            across[j] = normalize(axis((a + 1) % 3, 1.0) - axis(a, s * ub));
+            along[j] = normalize(axis_vector(a, s) + axis_vector((a + 1) % 3, ub) +
+                                 axis_vector((a + 2) % 3, v));
+            across[j] = normalize(axis_vector((a + 1) % 3, 1.0) - axis_vector(a, s * ub));
             // Step 2: a sphere tangent to that plane, on either side.
             const double far = std::pow(10.0, 3.0 * next() - 1.0);
             const double radius = far * std::pow(10.0, -3.0 * next() - 0.3);

@@ -7,12 +7,6 @@ namespace tracer {
 
 namespace {
 
-Vec3 axis_vector(int axis, double length) {
-    Vec3 v{0, 0, 0};
-    (axis == 0 ? v.x : axis == 1 ? v.y : v.z) = length;
-    return v;
-}
-
 // The five half-spaces through the apex whose intersection is one cell's pyramid
 // (inflated by kCellInflation): in front of the face, and between the cell's
 // edges in u and in v. Normals point inwards; they need not be unit.
@@ -63,16 +57,18 @@ DirectionGrid::DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spher
         for (int iv = 0; iv < kCells; ++iv)
             for (int iu = 0; iu < kCells; ++iu) {
                 const auto half_spaces = cell_half_spaces(face, iu, iv);
+                auto meets = [&](const BoundingSphere &b) {
+                    return reaches(half_spaces, b.center - apex, b.radius);
+                };
+                auto list = [&](const std::vector<BoundingSphere> &bounds, uint16_t &count) {
+                    for (int i = 0; i < int(bounds.size()); ++i)
+                        if (meets(bounds[i])) ids_.push_back(i), ++count;
+                };
                 GridCell &cell = cells_[(face * kCells + iv) * kCells + iu];
                 cell.first = uint32_t(ids_.size());
-                for (int i = 0; i < int(spheres.size()); ++i)
-                    if (reaches(half_spaces, spheres[i].center - apex, spheres[i].radius))
-                        ids_.push_back(i), ++cell.spheres;
-                for (int i = 0; i < int(cylinders.size()); ++i)
-                    if (reaches(half_spaces, cylinders[i].center - apex, cylinders[i].radius))
-                        ids_.push_back(i), ++cell.cylinders;
-                cell.triangles =
-                    triangles && reaches(half_spaces, triangles->center - apex, triangles->radius);
+                list(spheres, cell.spheres);
+                list(cylinders, cell.cylinders);
+                cell.triangles = triangles && meets(*triangles);
             }
 }
 

@@ -44,6 +44,12 @@ inline Vec3 min(Vec3 a, Vec3 b) {
 inline Vec3 max(Vec3 a, Vec3 b) {
     return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)};
 }
+// The vector of `length` along coordinate axis 0 (x), 1 (y) or 2 (z).
+inline Vec3 axis_vector(int axis, double length) {
+    Vec3 v{0, 0, 0};
+    (axis == 0 ? v.x : axis == 1 ? v.y : v.z) = length;
+    return v;
+}
 inline double max_abs_component(Vec3 a) {
     return std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)});
 }
