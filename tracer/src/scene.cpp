@@ -73,20 +73,20 @@ Bounded<Listed> listed(const Candidates &c) {
 template <bool kTutorial, typename Ids>
 bool intersect_kinds(const Scene &s, const Ray &ray, Interval range, double &t_hit,
                      PrimRef &hit_ref, PrimRef skip, Bounded<Ids> which) {
-    bool found =
-        nearest_of<kTutorial>(s.spheres, kSphere, skip, ray, range, hit_ref, which.spheres);
-    found |= nearest_of<kTutorial>(s.planes, kPlane, skip, ray, range, hit_ref);
-    found |=
-        nearest_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite, skip, ray, range, hit_ref);
-    found |= nearest_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, hit_ref,
+    // The nearest hit so far stays local and is written out once (store_whole).
+    PrimRef best;
+    bool found = nearest_of<kTutorial>(s.spheres, kSphere, skip, ray, range, best, which.spheres);
+    found |= nearest_of<kTutorial>(s.planes, kPlane, skip, ray, range, best);
+    found |= nearest_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite, skip, ray, range, best);
+    found |= nearest_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, best,
                                    which.cylinders);
     int tri;
     double t;
     if (which.triangles &&
         s.bvh.intersect(s.triangles, ray, range, s.triangle_test, skip.triangle_index(), t, tri))
-        range.hi = t, hit_ref = {s.triangles.groups[s.triangles.group[tri]].kind, tri, 0},
+        range.hi = t, best = {s.triangles.groups[s.triangles.group[tri]].kind, tri, 0},
         found = true;
-    if (found) t_hit = range.hi;
+    if (found) t_hit = range.hi, store_whole(hit_ref, best);
     return found;
 }
 

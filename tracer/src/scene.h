@@ -3,7 +3,9 @@
 // lights, camera and settings.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -70,6 +72,16 @@ struct PrimRef {
     // Its index among the triangles (explicit or in meshes), or -1.
     int triangle_index() const { return kind == kTriangle || kind == kMesh ? index : -1; }
 };
+
+// Writes `from` over `to` with kind and index in one 8-byte store. Field by field,
+// GCC stored the 4-byte kind and index apart and the caller's copy of the record
+// read them back as one 8-byte load: a failed store forward on every camera ray.
+inline void store_whole(PrimRef &to, const PrimRef &from) {
+    static_assert(offsetof(PrimRef, kind) == 0 && offsetof(PrimRef, index) == 4);
+    const uint64_t head = uint64_t(uint32_t(from.kind)) | uint64_t(uint32_t(from.index)) << 32;
+    std::memcpy(&to, &head, sizeof head);  // PrimRef is trivially copyable
+    to.part = from.part;
+}
 
 // How spawned rays (shadow and reflection) leave a surface.
 enum class Offset {
