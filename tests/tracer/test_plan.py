@@ -63,16 +63,19 @@ def test_direction_grids_leave_every_scene_the_same_bytes():
     # Camera and shadow rays test only the bounded primitives in their direction
     # (the core's direction_grid.h); a primitive left out must be one no ray of the
     # cell could hit, so every image and mask is unchanged, the hard cases (far
-    # from the origin, tiny far spheres, an occluder near its light) included.
+    # from the origin, tiny far spheres, an occluder near its light) included. At 9
+    # spp a pixel's camera rays share one lookup, its corners' (render.cpp's
+    # pixel_cell), which must hold for every ray between them.
     paths = sorted(SCENES.glob("*.toml")) + sorted((SCENES / "bench").glob("*.toml"))
     gridded = 0
     for path in paths:
         scene = tracer.load_scene(path)
         plan = tracer.make_plan(scene)
         gridded += plan.direction_grids
-        listed = tracer.render(scene, spp=1, threads=2)
-        full = tracer.render(scene, spp=1, threads=2, specialise=False)
-        assert _masks(listed) == _masks(full), path.name
+        for spp in (1, 9):
+            listed = tracer.render(scene, spp=spp, threads=2)
+            full = tracer.render(scene, spp=spp, threads=2, specialise=False)
+            assert _masks(listed) == _masks(full), (path.name, spp)
     assert gridded >= 20  # the scenes with spheres, finite cylinders or triangles
 
 

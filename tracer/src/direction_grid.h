@@ -64,8 +64,17 @@ class DirectionGrid {
     // the ray's direction negated); false where the grid cannot vouch for the
     // ray: an empty grid, a zero or non-finite direction, a ray too long for the
     // cull margin.
-    bool candidates(Vec3 d, Candidates &out) const {
-        const GridCell *c = cell_of(d);
+    bool candidates(Vec3 d, Candidates &out) const { return candidates_of_cone(&d, 1, out); }
+
+    // The candidates for every ray whose direction lies in the convex cone of the
+    // `count` directions `corners`: their common cell's, where all fall in one.
+    // A cell's pyramid is convex, so it holds every direction between its corners,
+    // and the rounding of a ray computed between them (a few 1e-16 of its length)
+    // stays far inside the cell's kCellInflation. For rays that start at the apex.
+    bool candidates_of_cone(const Vec3 *corners, int count, Candidates &out) const {
+        const GridCell *c = count > 0 ? cell_of(corners[0]) : nullptr;
+        for (int i = 1; c && i < count; ++i)
+            if (cell_of(corners[i]) != c) return false;
         if (!c) return false;
         const int32_t *ids = ids_.data() + c->first;
         out = {ids, ids + c->spheres, c->spheres, c->cylinders, c->triangles};

@@ -57,7 +57,7 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
 
 }  // namespace
 
-PathRecord trace_path(const Scene &scene, const Ray &camera_ray) {
+PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidates *camera_cell) {
     PathRecord rec;
     Vec3 throughput{1, 1, 1};
     // The ray of each bounce: the camera's, read where the caller built it (a copy
@@ -75,8 +75,11 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray) {
         ++rec.rays;
         // Camera rays start at the camera: its grid lists what they can meet.
         Candidates only;
-        const bool listed = depth == 0 && scene.camera_grid.candidates(ray.d, only);
-        if (!scene.intersect(ray, range, t, hit, skip, listed ? &only : nullptr)) {
+        const Candidates *listed = nullptr;
+        if (depth == 0)
+            listed = camera_cell ? camera_cell
+                                 : (scene.camera_grid.candidates(ray.d, only) ? &only : nullptr);
+        if (!scene.intersect(ray, range, t, hit, skip, listed)) {
             rec.radiance += throughput * scene.settings.background;
             rec.signature = mix64(rec.signature ^ 0x5bd1e995u);  // the miss, as a last event
             return rec;

@@ -25,7 +25,9 @@ struct PathRecord {
 // (The ray by reference: passed by value, GCC built its 48 bytes on the stack in
 // pieces and reloaded them in others, a failed store forward per sample.)
 // The camera ray starts at scene.camera.position: the camera's direction grid
-// (direction_grid.h) lists what it can meet from there.
-PathRecord trace_path(const Scene &scene, const Ray &camera_ray);
+// (direction_grid.h) lists what it can meet from there, in `camera_cell` where the
+// caller holds that list for a whole pixel, else looked up here.
+PathRecord trace_path(const Scene &scene, const Ray &camera_ray,
+                      const Candidates *camera_cell = nullptr);
 
 }  // namespace tracer

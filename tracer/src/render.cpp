@@ -122,14 +122,25 @@ void RenderJob::for_tile(int tile, const std::function<void(int, int)> &pixel) {
         }
 }
 
-PathRecord RenderJob::trace_point(double fx, double fy) const {
+PathRecord RenderJob::trace_point(double fx, double fy, const Candidates *cell) const {
     const double shift = scene_.faults.half_pixel_camera ? 0.5 : 0.0;
     Ray ray = scene_.camera.generate(fx + shift, fy);
     // The tutorial's single-precision tests run as the tutorial runs them, on unit
     // rays: their rounding, and so what the hard-case suite shows of them, depends
     // on the length.
     if (scene_.numerics.tutorial_intersect) ray.d = normalize(ray.d);
-    return trace_path(scene_, ray);
+    return trace_path(scene_, ray, cell);
+}
+
+// The camera grid's list for every ray through pixel (x, y), where the rays
+// through its four corners fall in one cell: a ray's direction is affine in its
+// film point, so every ray of the pixel lies in the cone of the corner rays.
+bool RenderJob::pixel_cell(int x, int y, Candidates &cell) const {
+    const double shift = scene_.faults.half_pixel_camera ? 0.5 : 0.0;
+    Vec3 corners[4];
+    for (int k = 0; k < 4; ++k)
+        corners[k] = scene_.camera.generate(x + (k & 1) + shift, y + (k >> 1)).d;
+    return scene_.camera_grid.candidates_of_cone(corners, 4, cell);
 }
 
 RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t stream) const {
@@ -141,11 +152,14 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t st
     // by 1 / n is the division exactly where n is a power of two (spp 1, 4, 16,
     // 64, 256) and within an ulp elsewhere, without a division per sample.
     const double width = 1.0 / strata;
+    Candidates cell;
+    const bool shared = strata >= kSharedCellMinStrata && pixel_cell(x, y, cell);
     for (int s = 0, sy = 0; sy < strata; ++sy)
         for (int sx = 0; sx < strata; ++sx, ++s) {
             double u, v;
             jitter(key, stream + uint64_t(s), u, v);
-            PathRecord rec = trace_point(x + (sx + u) * width, y + (sy + v) * width);
+            PathRecord rec =
+                trace_point(x + (sx + u) * width, y + (sy + v) * width, shared ? &cell : nullptr);
             sum.radiance += rec.radiance;
             sum.rays += rec.rays;
             if (rec.first.kind >= 0) sum.kinds |= uint8_t(1u << rec.first.kind);

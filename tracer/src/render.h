@@ -65,6 +65,9 @@ enum PixelDecision : uint8_t {
 class RenderJob {
   public:
     static constexpr int kTileSize = 16;  // pixels; small enough to balance 2..64 cores
+    // From this many strata per axis a pixel's camera rays share one grid lookup:
+    // its four corners' (pixel_cell), which cost less than the samples' own lookups.
+    static constexpr int kSharedCellMinStrata = 3;
     // Verification samples draw from their own random stream, apart from the full pass's.
     static constexpr uint64_t kVerifyStream = uint64_t(1) << 40;
     // Largest difference between a pixel's corner mean and its centre, relative
@@ -127,7 +130,8 @@ class RenderJob {
     void run_pass(const std::function<void(int, int)> &pixel);
     void for_tile(int tile, const std::function<void(int, int)> &pixel);
     PixelSum trace_pixel(int x, int y, int strata, uint64_t stream) const;
-    PathRecord trace_point(double fx, double fy) const;
+    PathRecord trace_point(double fx, double fy, const Candidates *cell = nullptr) const;
+    bool pixel_cell(int x, int y, Candidates &cell) const;
     void store(int x, int y, const PixelSum &sum, int samples);
     void trace_pilot(int x, int y);
     std::array<const CornerSample *, 4> corners_of(int x, int y) const;
