@@ -98,7 +98,8 @@ struct FiniteCylinder {
         return intersect_part(ray, range, t_hit, part);
     }
 
-    bool intersect_part(const Ray &ray, Interval range, double &t_hit, int &part) const {
+    TRACER_INLINE bool intersect_part(const Ray &ray, Interval range, double &t_hit,
+                                      int &part) const {
         // Step 0: rays passing clearly beside the bounding sphere miss, with no
         // frame change and no division by the axis components.
         if (bound.clearly_missed_by(ray, range)) return false;

@@ -5,6 +5,12 @@
 #include "primitive_hit.h"
 #include "shape.h"
 
+// Scene::occluded, normal and project are defined here and inlined into
+// trace_path by link-time optimisation (TRACER_INLINE_LTO); not being declared
+// inline, they draw GCC's note that they "might not be inlinable" (without LTO
+// they are not, and are called).
+#pragma GCC diagnostic ignored "-Wattributes"
+
 namespace tracer {
 
 namespace {
@@ -121,8 +127,8 @@ bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hi
                : intersect_kinds<false>(*this, ray, range, t_hit, hit, skip, every());
 }
 
-bool Scene::occluded(const Ray &ray, const Interval &range, PrimRef skip, bool clear_of_triangles,
-                     const Candidates *only) const {
+TRACER_INLINE_LTO bool Scene::occluded(const Ray &ray, const Interval &range, PrimRef skip,
+                                       bool clear_of_triangles, const Candidates *only) const {
     if (only)
         return occluded_kinds<false>(*this, ray, range, skip, clear_of_triangles, listed(*only));
     if (!shapes.empty()) return occluded_shapes(*this, ray, range, skip, clear_of_triangles);
@@ -155,7 +161,7 @@ bool Scene::triangles_behind(PrimRef from, Vec3 n) const {
     return dot(n, triangles.normal(from.index)) > 0.0;
 }
 
-Vec3 Scene::normal(PrimRef ref, Vec3 p) const {
+TRACER_INLINE_LTO Vec3 Scene::normal(PrimRef ref, Vec3 p) const {
     switch (ref.kind) {
         case kSphere:
             return spheres[ref.index].normal(p);
@@ -172,7 +178,7 @@ Vec3 Scene::normal(PrimRef ref, Vec3 p) const {
     }
 }
 
-Vec3 Scene::project(PrimRef ref, Vec3 p) const {
+TRACER_INLINE_LTO Vec3 Scene::project(PrimRef ref, Vec3 p) const {
     switch (ref.kind) {
         case kSphere:
             return spheres[ref.index].project(p);

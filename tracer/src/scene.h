@@ -79,7 +79,7 @@ struct PrimRef {
 inline void store_whole(PrimRef &to, const PrimRef &from) {
     static_assert(offsetof(PrimRef, kind) == 0 && offsetof(PrimRef, index) == 4);
     const uint64_t head = uint64_t(uint32_t(from.kind)) | uint64_t(uint32_t(from.index)) << 32;
-    std::memcpy(&to, &head, sizeof head);  // PrimRef is trivially copyable
+    std::memcpy(static_cast<void *>(&to), &head, sizeof head);  // trivially copyable
     to.part = from.part;
 }
 

@@ -17,7 +17,7 @@ struct Sphere {
     static Sphere at(Vec3 center, double radius) { return {center, radius, 1.0 / radius}; }
 
     // Nearest t in `range` where the ray meets the sphere.
-    bool intersect(const Ray &ray, Interval range, double &t_hit) const {
+    TRACER_INLINE bool intersect(const Ray &ray, Interval range, double &t_hit) const {
         // Step 1: quadratic a t^2 + 2 b t + c with f the origin relative to the centre.
         Vec3 f = ray.o - center;
         double a = dot(ray.d, ray.d);

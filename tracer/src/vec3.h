@@ -6,13 +6,18 @@
 
 // Forced inline where the compiler would otherwise call it: a Vec3 argument (24
 // bytes) travels through the stack in a call, which costs more than the body.
-// TRACER_NOINLINE keeps a function out of its callers.
+// TRACER_NOINLINE keeps a function out of its callers. TRACER_INLINE_LTO marks a
+// function defined in one .cpp that link-time optimisation must inline into its
+// callers in others (without LTO it is an ordinary call): GCC's own limits kept
+// the scene's queries out of trace_path, whose size they would grow.
 #if defined(__GNUC__)
 #define TRACER_INLINE inline __attribute__((always_inline))
 #define TRACER_NOINLINE __attribute__((noinline))
+#define TRACER_INLINE_LTO __attribute__((always_inline))
 #else
 #define TRACER_INLINE inline
 #define TRACER_NOINLINE
+#define TRACER_INLINE_LTO
 #endif
 
 namespace tracer {
