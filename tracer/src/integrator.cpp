@@ -57,7 +57,8 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
 
 }  // namespace
 
-PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidates *camera_cell) {
+PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidates *camera_cell,
+                      bool signature) {
     PathRecord rec;
     Vec3 throughput{1, 1, 1};
     // The ray of each bounce: the camera's, read where the caller built it (a copy
@@ -81,7 +82,7 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidate
                                  : (scene.camera_grid.candidates(ray.d, only) ? &only : nullptr);
         if (!scene.intersect(ray, range, t, hit, skip, listed)) {
             rec.radiance += throughput * scene.settings.background;
-            rec.signature = mix64(rec.signature ^ 0x5bd1e995u);  // the miss, as a last event
+            if (signature) rec.signature = mix64(rec.signature ^ 0x5bd1e995u);  // the miss
             return rec;
         }
         const PrimInfo &info = scene.info_of(hit);
@@ -92,9 +93,11 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidate
         Vec3 p = hit_point(scene, hit, ray, t);
         Vec3 n = scene.normal(hit, p);
         bool back = dot(n, ray.d) > 0.0;
-        uint64_t event = uint64_t(hit.kind) | uint64_t(hit.part) << 4 | uint64_t(back) << 6 |
-                         uint64_t(uint32_t(hit.index)) << 8;
-        rec.signature = mix64(rec.signature ^ event);
+        if (signature) {
+            uint64_t event = uint64_t(hit.kind) | uint64_t(hit.part) << 4 | uint64_t(back) << 6 |
+                             uint64_t(uint32_t(hit.index)) << 8;
+            rec.signature = mix64(rec.signature ^ event);
+        }
         if (back) {
             if (!m.two_sided) return rec;
             n = -n;
@@ -107,7 +110,7 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidate
         const bool shows = m.shows_direct_light();
         if (shows || depth == 0)
             rec.radiance += throughput * direct_light(scene, hit, p, n, m, shadowed, rec.rays);
-        if (shows) rec.signature = mix64(rec.signature ^ shadowed);
+        if (shows && signature) rec.signature = mix64(rec.signature ^ shadowed);
         if (depth == 0) rec.shadowed = shadowed;
         // Step 4: one mirror ray, unless the path has hit max_depth surfaces.
         if (!(m.k > 0.0) || depth + 1 >= scene.settings.max_depth) return rec;

@@ -17,7 +17,8 @@ struct PathRecord {
     bool reflected = false;  // a reflected ray was traced
     // What the path met: a hash of each surface hit (kind, index, part, side) and
     // each light's visibility there. Two samples with equal signatures saw the same
-    // primitives and shadows, so the radiance between them varies smoothly.
+    // primitives and shadows, so the radiance between them varies smoothly. Only
+    // adaptive sampling reads it: 0 unless asked for.
     uint64_t signature = 0;
     uint32_t rays = 0;  // rays traced: the camera ray, shadow rays, reflected rays
 };
@@ -28,6 +29,6 @@ struct PathRecord {
 // (direction_grid.h) lists what it can meet from there, in `camera_cell` where the
 // caller holds that list for a whole pixel, else looked up here.
 PathRecord trace_path(const Scene &scene, const Ray &camera_ray,
-                      const Candidates *camera_cell = nullptr);
+                      const Candidates *camera_cell = nullptr, bool signature = true);
 
 }  // namespace tracer

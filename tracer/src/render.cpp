@@ -18,6 +18,7 @@ RenderJob::RenderJob(Scene scene, int threads) : scene_(std::move(scene)) {
     n_ = int(std::lround(std::sqrt(double(scene_.settings.spp))));
     // A pilot only pays when the final pass takes more samples than it does.
     passes_ = scene_.settings.adaptive && n_ >= kAdaptiveMinStrata ? 2 : 1;
+    signatures_ = passes_ > 1;
     size_t pixels = size_t(w) * h;
     out_.image.assign(pixels * 3, 0.0f);
     out_.object.assign(pixels, -1);
@@ -129,7 +130,7 @@ PathRecord RenderJob::trace_point(double fx, double fy, const Candidates *cell) 
     // rays: their rounding, and so what the hard-case suite shows of them, depends
     // on the length.
     if (scene_.numerics.tutorial_intersect) ray.d = normalize(ray.d);
-    return trace_path(scene_, ray, cell);
+    return trace_path(scene_, ray, cell, signatures_);
 }
 
 // The camera grid's list for every ray through pixel (x, y), where the rays
@@ -166,6 +167,7 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t st
             if (s == central) sum.object = rec.first_object;
             sum.shadowed |= rec.shadowed;
             sum.reflected = sum.reflected || rec.reflected;
+            if (!signatures_) continue;  // the rest only adaptive sampling reads
             if (s == 0) sum.signature = rec.signature;
             sum.uniform = sum.uniform && rec.signature == sum.signature;
             sum.lo = min(sum.lo, rec.radiance), sum.hi = max(sum.hi, rec.radiance);

@@ -146,6 +146,7 @@ class RenderJob {
     int tiles_x_, tile_count_;
     int n_;  // strata per axis: spp = n * n
     int passes_;
+    bool signatures_;  // paths hash what they met (PathRecord::signature): adaptive only
     RenderOutput out_;
     std::vector<CornerSample> corners_;       // (W + 1) x (H + 1), row-major
     std::vector<uint64_t> centre_signature_;  // W x H
