@@ -153,9 +153,9 @@ void Scene::build_direction_grids() {
 }
 
 bool Scene::triangles_behind(PrimRef from, Vec3 n) const {
-    if (!settings.triangles_behind_facets || faults.flip_winding ||
-        triangle_test != TriangleTest::kWatertight ||
-        (from.kind != kTriangle && from.kind != kMesh))
+    // The kind first: most shadow rays leave something else, and it is in a register.
+    if ((from.kind != kTriangle && from.kind != kMesh) || !settings.triangles_behind_facets ||
+        faults.flip_winding || triangle_test != TriangleTest::kWatertight)
         return false;
     // A front face: the shading normal is the facet's own, not one turned to the viewer.
     return dot(n, triangles.normal(from.index)) > 0.0;
