@@ -25,8 +25,8 @@ from .scene import FiniteCylinder, InfiniteCylinder, Mesh, Plane, Scene, Sphere,
 # a convex surface whose inside is a one-sided back face.
 _SELF_UNSHADOWED = (Sphere, Plane, InfiniteCylinder, FiniteCylinder, Triangle)
 
-# The most spheres and finite cylinders a direction grid takes (the core's
-# DirectionGrid::kMaxPrimitives): its build tests each in each of its 6144 cells.
+# The most spheres, finite and infinite cylinders a direction grid takes (the
+# core's DirectionGrid::kMaxPrimitives): its build tests each in each of its 6144 cells.
 GRID_MAX_PRIMITIVES = 64
 
 
@@ -108,15 +108,15 @@ def _allowed(specialise: bool | Collection[str]) -> frozenset[str]:
 
 def _direction_grids(objects, specialise: bool) -> tuple[bool, str]:
     """Whether camera and shadow rays look their candidates up by direction, and why."""
-    bounded = sum(isinstance(o, Sphere | FiniteCylinder) for o in objects)
+    cullable = sum(isinstance(o, Sphere | FiniteCylinder | InfiniteCylinder) for o in objects)
     has_triangles = any(isinstance(o, Mesh | Triangle) for o in objects)
     if not specialise:
         return False, "specialisation off"
-    if bounded > GRID_MAX_PRIMITIVES:
-        return False, f"{bounded} spheres and finite cylinders, over {GRID_MAX_PRIMITIVES}"
-    if not bounded and not has_triangles:
-        return False, "nothing bounded to cull: planes and infinite cylinders only"
-    return True, f"{bounded} spheres and finite cylinders" + (
+    if cullable > GRID_MAX_PRIMITIVES:
+        return False, f"{cullable} spheres and cylinders, over {GRID_MAX_PRIMITIVES}"
+    if not cullable and not has_triangles:
+        return False, "nothing to cull: planes only"
+    return True, f"{cullable} spheres and cylinders" + (
         " and the triangles' BVH" if has_triangles else ""
     )
 
@@ -138,7 +138,7 @@ def _grid_line(plan: Plan, numerics: str) -> str:
         return f"direction grids: none, {plan.grid_reason}"
     return (
         "direction grids: camera and shadow rays test only what lies in their direction "
-        f"({plan.grid_reason}; planes and infinite cylinders always)"
+        f"({plan.grid_reason}; planes always)"
     )
 
 

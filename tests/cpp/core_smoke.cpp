@@ -153,24 +153,31 @@ int bound_violations() {
 }
 
 // Direction grids (direction_grid.h) must list every primitive a ray of the cell
-// can hit. Around each of 100 apexes, 64 spheres are set tangent to a cell edge
-// (or a face edge) on one side or the other, within 1e-16..1e-9 of their radius,
+// can hit. Around each of 100 apexes, 64 spheres are set tangent to a cell edge's
+// plane (or a face edge's) on one side or the other, within 1e-16..1e-9 of their
+// radius, and as many infinite cylinders along the axis that lies in that plane,
 // and rays from the apex (camera rays) and segments ending there (shadow rays)
 // graze them at the tangent point, passing to either side by 1e-16..1e-10 of
-// their length. Returns the number of rays that hit a sphere their cell leaves out.
+// their length. Returns the number of rays that hit a primitive their cell leaves out.
 int grid_violations() {
     Random random{11};
     auto next = [&] { return random.next(); };
     auto unit = [&] { return random.unit(); };
-    auto lists = [](const Candidates &c, int sphere) {
-        return std::find(c.spheres, c.spheres + c.sphere_count, sphere) !=
-               c.spheres + c.sphere_count;
+    auto lists = [](const int32_t *ids, int count, int id) {
+        return std::find(ids, ids + count, id) != ids + count;
+    };
+    auto misses = [&](const Candidates &c, int j, const Sphere &s, const InfiniteCylinder &cyl,
+                      const Ray &ray, Interval range) {
+        double t;
+        return int(!lists(c.spheres, c.sphere_count, j) && s.intersect(ray, range, t)) +
+               int(!lists(c.infinite, c.infinite_count, j) && cyl.intersect(ray, range, t));
     };
     const int n = DirectionGrid::kCells, spheres = DirectionGrid::kMaxPrimitives;
     int bad = 0;
     for (int k = 0; k < 100; ++k) {
         const Vec3 apex = unit() * std::pow(10.0, 4.0 * next() - 1.0);
         std::vector<BoundingSphere> bounds;
+        std::vector<AxisBound> axes;
         std::vector<Vec3> along(spheres), across(spheres);
         for (int j = 0; j < spheres; ++j) {
             // Step 1: an edge of a cell in face coordinates, u = -1 + 2 b / n, a
@@ -187,11 +194,17 @@ int grid_violations() {
             const double gap = std::pow(10.0, -16.0 + 7.0 * next()) * (next() < 0.5 ? -1.0 : 1.0);
             bounds.push_back(
                 {apex + along[j] * far + across[j] * (side * radius * (1.0 + gap)), radius});
+            // The axis (a + 2) lies in the edge's plane: across it the plane is a
+            // line, and the cylinder's disc touches it as the sphere does.
+            const Vec3 in_plane = normalize(axis_vector(a, s) + axis_vector((a + 1) % 3, ub));
+            axes.push_back({apex + in_plane * far + across[j] * (side * radius * (1.0 + gap)),
+                            radius, (a + 2) % 3});
         }
-        const DirectionGrid from(apex, bounds, {}, nullptr, false);
-        const DirectionGrid to(apex, bounds, {}, nullptr, true);
+        const DirectionGrid from(apex, bounds, {}, axes, nullptr, false);
+        const DirectionGrid to(apex, bounds, {}, axes, nullptr, true);
         for (int j = 0; j < spheres; ++j) {
             const Sphere sphere = Sphere::at(bounds[j].center, bounds[j].radius);
+            const InfiniteCylinder cylinder{axes[j].point, axes[j].radius, axes[j].axis};
             const double far = length(bounds[j].center - apex);
             for (int r = 0; r < 10; ++r) {
                 // Step 3: a ray along the edge, nudged to either side.
@@ -199,16 +212,13 @@ int grid_violations() {
                     std::pow(10.0, -16.0 + 6.0 * next()) * (next() < 0.5 ? -1.0 : 1.0);
                 const Vec3 d = (along[j] + across[j] * nudge) * (0.5 + next());
                 Candidates only;
-                double t;
-                if (from.candidates(d, only) && !lists(only, j) &&
-                    sphere.intersect({apex, d}, {0.0, kInfinity}, t))
-                    ++bad;
+                if (from.candidates(d, only))
+                    bad += misses(only, j, sphere, cylinder, {apex, d}, {0.0, kInfinity});
                 // Step 4: a shadow segment from beyond the sphere, ending at the apex.
                 const Vec3 o = apex + d * (far * (2.0 + 8.0 * next()) / length(d));
                 const Ray shadow{o, apex - o};
-                if (to.candidates(-shadow.d, only) && !lists(only, j) &&
-                    sphere.intersect(shadow, {0.0, kShadowSegmentEnd}, t))
-                    ++bad;
+                if (to.candidates(-shadow.d, only))
+                    bad += misses(only, j, sphere, cylinder, shadow, {0.0, kShadowSegmentEnd});
             }
         }
     }

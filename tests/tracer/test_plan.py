@@ -76,7 +76,7 @@ def test_direction_grids_leave_every_scene_the_same_bytes():
             listed = tracer.render(scene, spp=spp, threads=2)
             full = tracer.render(scene, spp=spp, threads=2, specialise=False)
             assert _masks(listed) == _masks(full), (path.name, spp)
-    assert gridded >= 20  # the scenes with spheres, finite cylinders or triangles
+    assert gridded >= 20  # the scenes with spheres, cylinders or triangles
 
 
 def test_direction_grids_are_explained_and_stay_off_where_they_cannot_hold():

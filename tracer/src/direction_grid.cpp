@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace tracer {
 
@@ -23,6 +24,54 @@ std::array<Vec3, 5> cell_half_spaces(int face, int iu, int iv) {
     return {ea, eu - ea * u0, ea * u1 - eu, ev - ea * v0, ea * v1 - ev};
 }
 
+// The four edge directions of a cell's pyramid (inflated as cell_half_spaces):
+// the directions s e_a + u e_u + v e_v at the corners of its face rectangle.
+std::array<Vec3, 4> cell_edges(int face, int iu, int iv) {
+    const int a = face / 2;
+    const double width = 2.0 / DirectionGrid::kCells, e = DirectionGrid::kCellInflation;
+    const double u[2] = {-1.0 + iu * width - e, -1.0 + (iu + 1) * width + e};
+    const double v[2] = {-1.0 + iv * width - e, -1.0 + (iv + 1) * width + e};
+    const Vec3 ea = axis_vector(a, face % 2 ? -1.0 : 1.0), eu = axis_vector((a + 1) % 3, 1.0),
+               ev = axis_vector((a + 2) % 3, 1.0);
+    std::array<Vec3, 4> edges;
+    for (int k = 0; k < 4; ++k) edges[k] = ea + eu * u[k & 1] + ev * v[k >> 1];
+    return edges;
+}
+
+// The two coordinates of w across axis `axis`.
+struct Across {
+    double p, q;
+};
+Across across(Vec3 w, int axis) { return {w[(axis + 1) % 3], w[(axis + 2) % 3]}; }
+double cross(Across a, Across b) { return a.p * b.q - a.q * b.p; }
+
+// Whether an infinite cylinder, its axis through w from the apex, reaches into a
+// pyramid with these edges. The cylinder is the same all along its axis, so it
+// meets the pyramid exactly where the pyramid's shadow across the axis, the 2D
+// cone of its projected edges, meets the cylinder's disc: where the disc's centre
+// lies in that cone or within the radius (with BoundingSphere's slack) of one of
+// its edge rays.
+bool reaches_across(const std::array<Vec3, 4> &edges, const AxisBound &b, Vec3 w) {
+    const Across c = across(w, b.axis);
+    const double distance = std::hypot(c.p, c.q);
+    const double reach = b.radius + BoundingSphere::kSlack * (b.radius + distance);
+    Across q[4];
+    for (int k = 0; k < 4; ++k) q[k] = across(edges[k], b.axis);
+    // Step 1: the centre inside the cone of some pair of edges (in 2D any point of
+    // a cone lies in the cone of two of its generators).
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            if (cross(q[i], q[j]) > 0.0 && cross(q[i], c) >= 0.0 && cross(c, q[j]) >= 0.0)
+                return true;
+    // Step 2: else the nearest point of the cone is on an edge ray.
+    for (const Across &e : q) {
+        const double ee = e.p * e.p + e.q * e.q;
+        const double t = ee > 0.0 ? std::max(0.0, (c.p * e.p + c.q * e.q) / ee) : 0.0;
+        if (std::hypot(c.p - t * e.p, c.q - t * e.q) <= reach) return true;
+    }
+    return false;
+}
+
 // Whether a bound, its centre at w from the apex, reaches into every half-space.
 // It is tested against each on its own (never a false miss, sometimes a false
 // hit at a pyramid's edge), with BoundingSphere's slack on its radius.
@@ -37,6 +86,7 @@ bool reaches(const std::array<Vec3, 5> &half_spaces, Vec3 w, double radius) {
 
 DirectionGrid::DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spheres,
                              const std::vector<BoundingSphere> &cylinders,
+                             const std::vector<AxisBound> &infinite,
                              const BoundingSphere *triangles, bool far_end) {
     // Step 1: for rays ending at the apex, the longest ray whose rounded end stays
     // within half the smallest cull margin of the apex; rays from it are exact.
@@ -46,17 +96,23 @@ DirectionGrid::DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spher
         for (const auto *set : {&spheres, &cylinders})
             for (const BoundingSphere &b : *set)
                 nearest = std::min(nearest, b.radius + length(b.center - apex));
+        for (const AxisBound &b : infinite) {
+            const Across c = across(b.point - apex, b.axis);
+            nearest = std::min(nearest, b.radius + std::hypot(c.p, c.q));
+        }
         if (triangles)
             nearest = std::min(nearest, triangles->radius + length(triangles->center - apex));
         max_span_ = 0.5 * BoundingSphere::kSlack * nearest / kEndRounding;
     }
-    // Step 2: every cell's candidates, spheres then cylinders in index order (the
-    // order the full loops test them in, so ties resolve as they do there).
+    // Step 2: every cell's candidates, spheres, finite then infinite cylinders, each
+    // in index order (the order the full loops test them in, so ties resolve as
+    // they do there).
     cells_.resize(6 * kCells * kCells);
     for (int face = 0; face < 6; ++face)
         for (int iv = 0; iv < kCells; ++iv)
             for (int iu = 0; iu < kCells; ++iu) {
                 const auto half_spaces = cell_half_spaces(face, iu, iv);
+                const auto edges = cell_edges(face, iu, iv);
                 auto meets = [&](const BoundingSphere &b) {
                     return reaches(half_spaces, b.center - apex, b.radius);
                 };
@@ -68,6 +124,9 @@ DirectionGrid::DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spher
                 cell.first = uint32_t(ids_.size());
                 list(spheres, cell.spheres);
                 list(cylinders, cell.cylinders);
+                for (int i = 0; i < int(infinite.size()); ++i)
+                    if (reaches_across(edges, infinite[i], infinite[i].point - apex))
+                        ids_.push_back(i), ++cell.infinite;
                 cell.triangles = triangles && meets(*triangles);
             }
 }

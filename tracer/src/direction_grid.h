@@ -1,13 +1,12 @@
 // Candidate primitives by direction from one point, for the rays that all pass
 // through it: camera rays start at the camera, and every shadow segment of a
 // light ends at that light. A cube map of cells around the point lists, per cell,
-// the bounded primitives (spheres, finite cylinders, the triangles' BVH) whose
-// bounding sphere reaches into the cell's pyramid; a ray through the point in a
-// cell's direction can meet no other. This is Haines and Greenberg's light
-// buffer (1986), kept conservative: a primitive left out of a cell is one that
-// the double-precision test would have missed on every ray of the cell, so the
-// images do not change. Unbounded primitives (planes, infinite cylinders) are
-// never culled.
+// the primitives (spheres, finite cylinders, the triangles' BVH by their bounding
+// spheres, and infinite cylinders) that reach into the cell's pyramid; a ray
+// through the point in a cell's direction can meet no other. This is Haines and
+// Greenberg's light buffer (1986), kept conservative: a primitive left out of a
+// cell is one that the double-precision test would have missed on every ray of
+// the cell, so the images do not change. Planes are never culled.
 #pragma once
 
 #include <cstdint>
@@ -17,19 +16,28 @@
 
 namespace tracer {
 
+// An infinite cylinder as a grid sees it: every point within `radius` of the
+// line through `point` along coordinate axis `axis`.
+struct AxisBound {
+    Vec3 point;
+    double radius;
+    int axis;
+};
+
 // One cell's candidates: `spheres` sphere indices from `first` in the grid's id
-// list, then `cylinders` finite-cylinder indices, and whether the BVH can be met.
+// list, then `cylinders` finite-cylinder and `infinite` infinite-cylinder
+// indices, and whether the BVH can be met.
 struct GridCell {
     uint32_t first = 0;
-    uint16_t spheres = 0, cylinders = 0;
+    uint16_t spheres = 0, cylinders = 0, infinite = 0;
     bool triangles = false;
 };
 
-// What a query tests of the bounded primitives: the listed spheres and finite
-// cylinders, and the triangles only if `triangles`.
+// What a query tests of the cullable primitives: the listed spheres, finite and
+// infinite cylinders, and the triangles only if `triangles`.
 struct Candidates {
-    const int32_t *spheres, *cylinders;
-    int sphere_count, cylinder_count;
+    const int32_t *spheres, *cylinders, *infinite;
+    int sphere_count, cylinder_count, infinite_count;
     bool triangles;
 };
 
@@ -41,9 +49,10 @@ class DirectionGrid {
     // 1), so that the rounding of a ray's cell lookup (a few 1e-16) always lands
     // in a cell whose pyramid holds the ray.
     static constexpr double kCellInflation = 1e-9;
-    // The most bounded analytic primitives a grid takes: its build tests each in
-    // every cell (6 x kCells^2), so past this many the build would cost more than
-    // a small render saves. tracer/plan.py reads the same bound.
+    // The most cullable analytic primitives (spheres, finite and infinite
+    // cylinders) a grid takes: its build tests each in every cell (6 x kCells^2),
+    // so past this many the build would cost more than a small render saves.
+    // tracer/plan.py reads the same bound.
     static constexpr int kMaxPrimitives = 64;
     // How far, relative to its length, a rounded shadow ray's end can lie from the
     // light: o + (L - o) rounds once per component, sqrt(3) x 2^-53.
@@ -55,7 +64,8 @@ class DirectionGrid {
     // starting there (shadow segments, d = apex - o rounded): a ray is then looked
     // up only while the rounding of its end stays under half the cull margin.
     DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spheres,
-                  const std::vector<BoundingSphere> &cylinders, const BoundingSphere *triangles,
+                  const std::vector<BoundingSphere> &cylinders,
+                  const std::vector<AxisBound> &infinite, const BoundingSphere *triangles,
                   bool far_end);
 
     bool empty() const { return cells_.empty(); }
@@ -76,8 +86,9 @@ class DirectionGrid {
         for (int i = 1; c && i < count; ++i)
             if (cell_of(corners[i]) != c) return false;
         if (!c) return false;
-        const int32_t *ids = ids_.data() + c->first;
-        out = {ids, ids + c->spheres, c->spheres, c->cylinders, c->triangles};
+        const int32_t *ids = ids_.data() + c->first, *cylinders = ids + c->spheres;
+        out = {ids,         cylinders,   cylinders + c->cylinders, c->spheres, c->cylinders,
+               c->infinite, c->triangles};
         return true;
     }
 

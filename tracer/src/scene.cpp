@@ -66,13 +66,16 @@ bool any_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ray &r
 // The bounded primitives a query visits: every one, or a grid cell's candidates.
 template <typename Ids>
 struct Bounded {
-    Ids spheres, cylinders;
+    Ids spheres, cylinders, infinite;
     bool triangles;
 };
 
-Bounded<Every> every() { return {{0}, {0}, true}; }
+Bounded<Every> every() { return {{0}, {0}, {0}, true}; }
 Bounded<Listed> listed(const Candidates &c) {
-    return {{c.spheres, c.sphere_count}, {c.cylinders, c.cylinder_count}, c.triangles};
+    return {{c.spheres, c.sphere_count},
+            {c.cylinders, c.cylinder_count},
+            {c.infinite, c.infinite_count},
+            c.triangles};
 }
 
 // Nearest hit among the analytic primitives and the triangles, kind by kind.
@@ -83,7 +86,8 @@ bool intersect_kinds(const Scene &s, const Ray &ray, Interval range, double &t_h
     PrimRef best;
     bool found = nearest_of<kTutorial>(s.spheres, kSphere, skip, ray, range, best, which.spheres);
     found |= nearest_of<kTutorial>(s.planes, kPlane, skip, ray, range, best);
-    found |= nearest_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite, skip, ray, range, best);
+    found |= nearest_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite, skip, ray, range, best,
+                                   which.infinite);
     found |= nearest_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, best,
                                    which.cylinders);
     int tri;
@@ -104,8 +108,8 @@ bool occluded_kinds(const Scene &s, const Ray &ray, Interval range, PrimRef skip
     if (ignore != kSphere && any_of<kTutorial>(s.spheres, kSphere, skip, ray, range, which.spheres))
         return true;
     if (ignore != kPlane && any_of<kTutorial>(s.planes, kPlane, skip, ray, range)) return true;
-    if (ignore != kCylinderInfinite &&
-        any_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite, skip, ray, range))
+    if (ignore != kCylinderInfinite && any_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite,
+                                                         skip, ray, range, which.infinite))
         return true;
     if (ignore != kCylinderFinite &&
         any_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, which.cylinders))
@@ -142,14 +146,20 @@ void Scene::build_direction_grids() {
     light_grids.clear();
     if (!settings.direction_grids || numerics.tutorial_intersect || settings.virtual_dispatch)
         return;
-    if (int(spheres.size() + finite_cylinders.size()) > DirectionGrid::kMaxPrimitives) return;
+    const size_t cullable = spheres.size() + finite_cylinders.size() + infinite_cylinders.size();
+    if (int(cullable) > DirectionGrid::kMaxPrimitives) return;
     std::vector<BoundingSphere> sphere_bounds, cylinder_bounds;
+    std::vector<AxisBound> axis_bounds;
     for (const Sphere &p : spheres) sphere_bounds.push_back({p.center, p.radius});
     for (const FiniteCylinder &c : finite_cylinders) cylinder_bounds.push_back(c.bound);
+    for (const InfiniteCylinder &c : infinite_cylinders)
+        axis_bounds.push_back({c.center, c.radius, c.axis});
     const BoundingSphere *tri = triangles.size() == 0 ? nullptr : &bvh.bound();
-    camera_grid = DirectionGrid(camera.position, sphere_bounds, cylinder_bounds, tri, false);
+    camera_grid =
+        DirectionGrid(camera.position, sphere_bounds, cylinder_bounds, axis_bounds, tri, false);
     for (const PointLight &light : lights)
-        light_grids.emplace_back(light.position, sphere_bounds, cylinder_bounds, tri, true);
+        light_grids.emplace_back(light.position, sphere_bounds, cylinder_bounds, axis_bounds, tri,
+                                 true);
 }
 
 bool Scene::triangles_behind(PrimRef from, Vec3 n) const {
