@@ -177,7 +177,7 @@ int grid_violations() {
     for (int k = 0; k < 100; ++k) {
         const Vec3 apex = unit() * std::pow(10.0, 4.0 * next() - 1.0);
         std::vector<BoundingSphere> bounds;
-        std::vector<AxisBound> axes;
+        std::vector<InfiniteCylinder> axes;
         std::vector<Vec3> along(spheres), across(spheres);
         for (int j = 0; j < spheres; ++j) {
             // Step 1: an edge of a cell in face coordinates, u = -1 + 2 b / n, a
@@ -204,7 +204,7 @@ int grid_violations() {
         const DirectionGrid to(apex, bounds, {}, axes, nullptr, true);
         for (int j = 0; j < spheres; ++j) {
             const Sphere sphere = Sphere::at(bounds[j].center, bounds[j].radius);
-            const InfiniteCylinder cylinder{axes[j].point, axes[j].radius, axes[j].axis};
+            const InfiniteCylinder &cylinder = axes[j];
             const double far = length(bounds[j].center - apex);
             for (int r = 0; r < 10; ++r) {
                 // Step 3: a ray along the edge, nudged to either side.

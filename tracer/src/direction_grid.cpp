@@ -8,41 +8,46 @@ namespace tracer {
 
 namespace {
 
-// The five half-spaces through the apex whose intersection is one cell's pyramid
-// (inflated by kCellInflation): in front of the face, and between the cell's
-// edges in u and in v. Normals point inwards; they need not be unit.
-std::array<Vec3, 5> cell_half_spaces(int face, int iu, int iv) {
+// The rectangle of one cell on its cube face, inflated by kCellInflation: the
+// face's axis direction ea (outwards), the directions eu and ev across it, and
+// the cell's bounds u[0..1], v[0..1] in face coordinates (from -1 to 1).
+struct CellFrame {
+    Vec3 ea, eu, ev;
+    double u[2], v[2];
+};
+CellFrame cell_frame(int face, int iu, int iv) {
     const int a = face / 2;
-    const double s = face % 2 ? -1.0 : 1.0;
     const double width = 2.0 / DirectionGrid::kCells, e = DirectionGrid::kCellInflation;
-    const double u0 = -1.0 + iu * width - e, u1 = -1.0 + (iu + 1) * width + e;
-    const double v0 = -1.0 + iv * width - e, v1 = -1.0 + (iv + 1) * width + e;
-    const Vec3 ea = axis_vector(a, s), eu = axis_vector((a + 1) % 3, 1.0),
-               ev = axis_vector((a + 2) % 3, 1.0);
-    // A direction w lies in the cell when s w_a > 0 and u0 <= w_u / (s w_a) <= u1,
-    // and likewise in v: five linear conditions n . w >= 0.
-    return {ea, eu - ea * u0, ea * u1 - eu, ev - ea * v0, ea * v1 - ev};
+    return {axis_vector(a, face % 2 ? -1.0 : 1.0),
+            axis_vector((a + 1) % 3, 1.0),
+            axis_vector((a + 2) % 3, 1.0),
+            {-1.0 + iu * width - e, -1.0 + (iu + 1) * width + e},
+            {-1.0 + iv * width - e, -1.0 + (iv + 1) * width + e}};
 }
 
-// The four edge directions of a cell's pyramid (inflated as cell_half_spaces):
-// the directions s e_a + u e_u + v e_v at the corners of its face rectangle.
-std::array<Vec3, 4> cell_edges(int face, int iu, int iv) {
-    const int a = face / 2;
-    const double width = 2.0 / DirectionGrid::kCells, e = DirectionGrid::kCellInflation;
-    const double u[2] = {-1.0 + iu * width - e, -1.0 + (iu + 1) * width + e};
-    const double v[2] = {-1.0 + iv * width - e, -1.0 + (iv + 1) * width + e};
-    const Vec3 ea = axis_vector(a, face % 2 ? -1.0 : 1.0), eu = axis_vector((a + 1) % 3, 1.0),
-               ev = axis_vector((a + 2) % 3, 1.0);
+// The five half-spaces through the apex whose intersection is the cell's
+// pyramid: in front of the face, and between the cell's edges in u and in v.
+// Normals point inwards; they need not be unit.
+std::array<Vec3, 5> cell_half_spaces(const CellFrame &f) {
+    // A direction w lies in the cell when s w_a > 0 and u0 <= w_u / (s w_a) <= u1,
+    // and likewise in v: five linear conditions n . w >= 0.
+    return {f.ea, f.eu - f.ea * f.u[0], f.ea * f.u[1] - f.eu, f.ev - f.ea * f.v[0],
+            f.ea * f.v[1] - f.ev};
+}
+
+// The four edge directions of the cell's pyramid: ea + u eu + v ev at the
+// corners of its rectangle.
+std::array<Vec3, 4> cell_edges(const CellFrame &f) {
     std::array<Vec3, 4> edges;
-    for (int k = 0; k < 4; ++k) edges[k] = ea + eu * u[k & 1] + ev * v[k >> 1];
+    for (int k = 0; k < 4; ++k) edges[k] = f.ea + f.eu * f.u[k & 1] + f.ev * f.v[k >> 1];
     return edges;
 }
 
-// The two coordinates of w across axis `axis`.
+// The two coordinates of w across a cylinder's axis.
 struct Across {
     double p, q;
 };
-Across across(Vec3 w, int axis) { return {w[(axis + 1) % 3], w[(axis + 2) % 3]}; }
+Across across(Vec3 w, const InfiniteCylinder &c) { return {w[c.u()], w[c.v()]}; }
 double cross(Across a, Across b) { return a.p * b.q - a.q * b.p; }
 
 // Whether an infinite cylinder, its axis through w from the apex, reaches into a
@@ -51,12 +56,11 @@ double cross(Across a, Across b) { return a.p * b.q - a.q * b.p; }
 // cone of its projected edges, meets the cylinder's disc: where the disc's centre
 // lies in that cone or within the radius (with BoundingSphere's slack) of one of
 // its edge rays.
-bool reaches_across(const std::array<Vec3, 4> &edges, const AxisBound &b, Vec3 w) {
-    const Across c = across(w, b.axis);
-    const double distance = std::hypot(c.p, c.q);
-    const double reach = b.radius + BoundingSphere::kSlack * (b.radius + distance);
+bool reaches_across(const std::array<Vec3, 4> &edges, const InfiniteCylinder &b, Vec3 w) {
+    const Across c = across(w, b);
+    const double reach = b.radius + BoundingSphere::kSlack * (b.radius + std::hypot(c.p, c.q));
     Across q[4];
-    for (int k = 0; k < 4; ++k) q[k] = across(edges[k], b.axis);
+    for (int k = 0; k < 4; ++k) q[k] = across(edges[k], b);
     // Step 1: the centre inside the cone of some pair of edges (in 2D any point of
     // a cone lies in the cone of two of its generators).
     for (int i = 0; i < 4; ++i)
@@ -86,7 +90,7 @@ bool reaches(const std::array<Vec3, 5> &half_spaces, Vec3 w, double radius) {
 
 DirectionGrid::DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spheres,
                              const std::vector<BoundingSphere> &cylinders,
-                             const std::vector<AxisBound> &infinite,
+                             const std::vector<InfiniteCylinder> &infinite,
                              const BoundingSphere *triangles, bool far_end) {
     // Step 1: for rays ending at the apex, the longest ray whose rounded end stays
     // within half the smallest cull margin of the apex; rays from it are exact.
@@ -96,10 +100,8 @@ DirectionGrid::DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spher
         for (const auto *set : {&spheres, &cylinders})
             for (const BoundingSphere &b : *set)
                 nearest = std::min(nearest, b.radius + length(b.center - apex));
-        for (const AxisBound &b : infinite) {
-            const Across c = across(b.point - apex, b.axis);
-            nearest = std::min(nearest, b.radius + std::hypot(c.p, c.q));
-        }
+        for (const InfiniteCylinder &c : infinite)
+            nearest = std::min(nearest, c.radius + length(c.across(apex)));
         if (triangles)
             nearest = std::min(nearest, triangles->radius + length(triangles->center - apex));
         max_span_ = 0.5 * BoundingSphere::kSlack * nearest / kEndRounding;
@@ -111,8 +113,9 @@ DirectionGrid::DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spher
     for (int face = 0; face < 6; ++face)
         for (int iv = 0; iv < kCells; ++iv)
             for (int iu = 0; iu < kCells; ++iu) {
-                const auto half_spaces = cell_half_spaces(face, iu, iv);
-                const auto edges = cell_edges(face, iu, iv);
+                const CellFrame frame = cell_frame(face, iu, iv);
+                const auto half_spaces = cell_half_spaces(frame);
+                const auto edges = cell_edges(frame);
                 auto meets = [&](const BoundingSphere &b) {
                     return reaches(half_spaces, b.center - apex, b.radius);
                 };
@@ -125,7 +128,7 @@ DirectionGrid::DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spher
                 list(spheres, cell.spheres);
                 list(cylinders, cell.cylinders);
                 for (int i = 0; i < int(infinite.size()); ++i)
-                    if (reaches_across(edges, infinite[i], infinite[i].point - apex))
+                    if (reaches_across(edges, infinite[i], infinite[i].center - apex))
                         ids_.push_back(i), ++cell.infinite;
                 cell.triangles = triangles && meets(*triangles);
             }

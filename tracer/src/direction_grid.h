@@ -12,17 +12,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "bounding_sphere.h"
+#include "cylinder.h"
 
 namespace tracer {
-
-// An infinite cylinder as a grid sees it: every point within `radius` of the
-// line through `point` along coordinate axis `axis`.
-struct AxisBound {
-    Vec3 point;
-    double radius;
-    int axis;
-};
 
 // One cell's candidates: `spheres` sphere indices from `first` in the grid's id
 // list, then `cylinders` finite-cylinder and `infinite` infinite-cylinder
@@ -65,7 +57,7 @@ class DirectionGrid {
     // up only while the rounding of its end stays under half the cull margin.
     DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spheres,
                   const std::vector<BoundingSphere> &cylinders,
-                  const std::vector<AxisBound> &infinite, const BoundingSphere *triangles,
+                  const std::vector<InfiniteCylinder> &infinite, const BoundingSphere *triangles,
                   bool far_end);
 
     bool empty() const { return cells_.empty(); }

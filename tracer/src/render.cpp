@@ -18,7 +18,6 @@ RenderJob::RenderJob(Scene scene, int threads) : scene_(std::move(scene)) {
     n_ = int(std::lround(std::sqrt(double(scene_.settings.spp))));
     // A pilot only pays when the final pass takes more samples than it does.
     passes_ = scene_.settings.adaptive && n_ >= kAdaptiveMinStrata ? 2 : 1;
-    signatures_ = passes_ > 1;
     size_t pixels = size_t(w) * h;
     out_.image.assign(pixels * 3, 0.0f);
     out_.object.assign(pixels, -1);
@@ -123,24 +122,27 @@ void RenderJob::for_tile(int tile, const std::function<void(int, int)> &pixel) {
         }
 }
 
-PathRecord RenderJob::trace_point(double fx, double fy, const Candidates *cell) const {
+// The camera ray through film point (fx, fy), shifted half a pixel by the planted fault.
+Ray RenderJob::film_ray(double fx, double fy) const {
     const double shift = scene_.faults.half_pixel_camera ? 0.5 : 0.0;
-    Ray ray = scene_.camera.generate(fx + shift, fy);
+    return scene_.camera.generate(fx + shift, fy);
+}
+
+PathRecord RenderJob::trace_point(double fx, double fy, const Candidates *cell) const {
+    Ray ray = film_ray(fx, fy);
     // The tutorial's single-precision tests run as the tutorial runs them, on unit
     // rays: their rounding, and so what the hard-case suite shows of them, depends
     // on the length.
     if (scene_.numerics.tutorial_intersect) ray.d = normalize(ray.d);
-    return trace_path(scene_, ray, cell, signatures_);
+    return trace_path(scene_, ray, cell, signatures());
 }
 
 // The camera grid's list for every ray through pixel (x, y), where the rays
 // through its four corners fall in one cell: a ray's direction is affine in its
 // film point, so every ray of the pixel lies in the cone of the corner rays.
 bool RenderJob::pixel_cell(int x, int y, Candidates &cell) const {
-    const double shift = scene_.faults.half_pixel_camera ? 0.5 : 0.0;
     Vec3 corners[4];
-    for (int k = 0; k < 4; ++k)
-        corners[k] = scene_.camera.generate(x + (k & 1) + shift, y + (k >> 1)).d;
+    for (int k = 0; k < 4; ++k) corners[k] = film_ray(x + (k & 1), y + (k >> 1)).d;
     return scene_.camera_grid.candidates_of_cone(corners, 4, cell);
 }
 
@@ -167,7 +169,7 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t st
             if (s == central) sum.object = rec.first_object;
             sum.shadowed |= rec.shadowed;
             sum.reflected = sum.reflected || rec.reflected;
-            if (!signatures_) continue;  // the rest only adaptive sampling reads
+            if (!signatures()) continue;  // the rest only adaptive sampling reads
             if (s == 0) sum.signature = rec.signature;
             sum.uniform = sum.uniform && rec.signature == sum.signature;
             sum.lo = min(sum.lo, rec.radiance), sum.hi = max(sum.hi, rec.radiance);

@@ -130,6 +130,7 @@ class RenderJob {
     void run_pass(const std::function<void(int, int)> &pixel);
     void for_tile(int tile, const std::function<void(int, int)> &pixel);
     PixelSum trace_pixel(int x, int y, int strata, uint64_t stream) const;
+    Ray film_ray(double fx, double fy) const;
     PathRecord trace_point(double fx, double fy, const Candidates *cell = nullptr) const;
     bool pixel_cell(int x, int y, Candidates &cell) const;
     void store(int x, int y, const PixelSum &sum, int samples);
@@ -146,7 +147,8 @@ class RenderJob {
     int tiles_x_, tile_count_;
     int n_;  // strata per axis: spp = n * n
     int passes_;
-    bool signatures_;  // paths hash what they met (PathRecord::signature): adaptive only
+    // Paths hash what they met (PathRecord::signature) only for adaptive sampling.
+    bool signatures() const { return passes_ > 1; }
     RenderOutput out_;
     std::vector<CornerSample> corners_;       // (W + 1) x (H + 1), row-major
     std::vector<uint64_t> centre_signature_;  // W x H

@@ -63,7 +63,7 @@ bool any_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ray &r
     return false;
 }
 
-// The bounded primitives a query visits: every one, or a grid cell's candidates.
+// The cullable primitives a query visits: every one, or a grid cell's candidates.
 template <typename Ids>
 struct Bounded {
     Ids spheres, cylinders, infinite;
@@ -149,17 +149,14 @@ void Scene::build_direction_grids() {
     const size_t cullable = spheres.size() + finite_cylinders.size() + infinite_cylinders.size();
     if (int(cullable) > DirectionGrid::kMaxPrimitives) return;
     std::vector<BoundingSphere> sphere_bounds, cylinder_bounds;
-    std::vector<AxisBound> axis_bounds;
     for (const Sphere &p : spheres) sphere_bounds.push_back({p.center, p.radius});
     for (const FiniteCylinder &c : finite_cylinders) cylinder_bounds.push_back(c.bound);
-    for (const InfiniteCylinder &c : infinite_cylinders)
-        axis_bounds.push_back({c.center, c.radius, c.axis});
     const BoundingSphere *tri = triangles.size() == 0 ? nullptr : &bvh.bound();
-    camera_grid =
-        DirectionGrid(camera.position, sphere_bounds, cylinder_bounds, axis_bounds, tri, false);
+    camera_grid = DirectionGrid(camera.position, sphere_bounds, cylinder_bounds, infinite_cylinders,
+                                tri, false);
     for (const PointLight &light : lights)
-        light_grids.emplace_back(light.position, sphere_bounds, cylinder_bounds, axis_bounds, tri,
-                                 true);
+        light_grids.emplace_back(light.position, sphere_bounds, cylinder_bounds, infinite_cylinders,
+                                 tri, true);
 }
 
 bool Scene::triangles_behind(PrimRef from, Vec3 n) const {

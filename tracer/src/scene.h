@@ -54,8 +54,8 @@ struct Settings {
     // The triangles are one mesh lying behind each of its facets (plan.py): a shadow
     // ray leaving one of its front faces cannot meet it.
     bool triangles_behind_facets = false;
-    // Camera and shadow rays test only the bounded primitives in their direction
-    // (direction_grid.h); plan.py says when.
+    // Camera and shadow rays test only the primitives a grid lists in their
+    // direction (direction_grid.h); plan.py says when.
     bool direction_grids = false;
 };
 
@@ -141,7 +141,7 @@ struct Scene {
     }
 
     // Nearest hit in range, never on primitive `skip`; returns false on a miss.
-    // With `only`, the bounded primitives tested are those it lists (a grid cell's).
+    // With `only`, the cullable primitives tested are those it lists (a grid cell's).
     bool intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit, PrimRef skip = {},
                    const Candidates *only = nullptr) const;
 
