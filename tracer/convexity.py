@@ -8,6 +8,8 @@ wound outwards, open or closed, and of any flat one.
 
 from __future__ import annotations
 
+import hashlib
+
 import numpy as np
 
 # Largest height of a vertex in front of a facet's plane, relative to the mesh's
@@ -22,6 +24,11 @@ BEHIND_TOLERANCE = 1e-12
 BEHIND_CHECK_LIMIT = 20_000_000
 # Facets per block of the height matrix, to bound its memory.
 _BLOCK = 256
+# Meshes whose answer is remembered, by a digest of their arrays: the plan asks
+# on every render, and the bench renders one mesh hundreds of times (3 ms each
+# for the 1280-face icosphere, 10% of a 1-spp 640 x 480 render of it).
+_REMEMBERED = 64
+_answers: dict[bytes, bool] = {}
 
 
 def lies_behind_its_facets(vertices: np.ndarray, faces: np.ndarray) -> bool:
@@ -32,7 +39,28 @@ def lies_behind_its_facets(vertices: np.ndarray, faces: np.ndarray) -> bool:
     """
     if len(faces) == 0 or len(faces) * len(vertices) > BEHIND_CHECK_LIMIT:
         return False
-    v = np.asarray(vertices, np.float64)
+    v = np.ascontiguousarray(vertices, np.float64)
+    f = np.ascontiguousarray(faces, np.int64)
+    key = _digest(v, f)
+    if key not in _answers:
+        if len(_answers) >= _REMEMBERED:
+            _answers.pop(next(iter(_answers)))  # the oldest
+        _answers[key] = _check(v, f)
+    return _answers[key]
+
+
+def _digest(vertices: np.ndarray, faces: np.ndarray) -> bytes:
+    """A digest of both arrays, shapes included (a few microseconds for the icosphere)."""
+    h = hashlib.blake2b(digest_size=20)
+    for a in (vertices, faces):
+        h.update(np.asarray(a.shape, np.int64).tobytes())
+        h.update(a.tobytes())
+    return h.digest()
+
+
+def _check(vertices: np.ndarray, faces: np.ndarray) -> bool:
+    """The answer, computed: every facet-vertex height, a block of facets at a time."""
+    v = vertices
     tolerance = BEHIND_TOLERANCE * max(1.0, float(np.abs(v).max()))
     v0, v1, v2 = (v[faces[:, k]] for k in range(3))
     normals = np.cross(v1 - v0, v2 - v0)

@@ -34,6 +34,17 @@ def test_a_torus_a_terrain_and_a_degenerate_face_do_not():
     )  # collinear: no normal
 
 
+def test_the_remembered_answer_follows_the_arrays_not_the_objects():
+    vertices, faces = _mesh("mesh-icosphere.toml")
+    vertices = vertices.copy()
+    assert lies_behind_its_facets(vertices, faces)
+    assert lies_behind_its_facets(vertices, faces)  # remembered
+    vertices[0] *= 0.5  # dented in place: the same array object, another mesh
+    assert not lies_behind_its_facets(vertices, faces)
+    vertices[0] *= 2.0
+    assert lies_behind_its_facets(vertices, faces)
+
+
 def test_a_mesh_too_large_to_check_is_not_assumed_convex(monkeypatch):
     vertices, faces = _mesh("mesh-icosphere.toml")
     monkeypatch.setattr(convexity, "BEHIND_CHECK_LIMIT", len(faces) * len(vertices) - 1)
