@@ -152,6 +152,51 @@ int bound_violations() {
     return bad;
 }
 
+// The BVH's bounding sphere (Bvh::bound) holds every triangle: rays grazing each
+// mesh's triangles just inside their corners, the corners that lie farthest out,
+// are never rejected where the triangle's own test hits. Meshes of random
+// triangles between random points at radii 0.5 to 1 of a random scale, at up to
+// 1e6 from the origin. Returns the number of rejected rays that a triangle hits.
+int mesh_bound_violations() {
+    Random random{13};
+    auto next = [&] { return random.next(); };
+    auto unit = [&] { return random.unit(); };
+    int bad = 0;
+    for (int m = 0; m < 200; ++m) {
+        const double scale = std::pow(10.0, 4.0 * next() - 2.0);
+        const Vec3 centre = unit() * (std::pow(10.0, 6.0 * next()) * next());
+        TriangleSet tris;
+        for (int v = 0; v < 24; ++v)
+            tris.vertices.push_back(centre + unit() * (scale * (0.5 + 0.5 * next())));
+        for (int f = 0; f < 16; ++f) {
+            for (int c = 0; c < 3; ++c) tris.indices.push_back(int(24 * next()) % 24);
+            tris.group.push_back(0);
+        }
+        tris.groups.push_back({0, 0, kMesh});
+        Bvh bvh;
+        bvh.build(tris);
+        const BoundingSphere &bound = bvh.bound();
+        for (size_t tri = 0; tri < tris.size(); ++tri)
+            for (int corner = 0; corner < 3; ++corner) {
+                // A point just inside the corner, towards the triangle's centroid,
+                // and a ray through it across the sphere's radius there.
+                const Vec3 v = tris.vertex(tri, corner);
+                const Vec3 centroid =
+                    (tris.vertex(tri, 0) + tris.vertex(tri, 1) + tris.vertex(tri, 2)) * (1.0 / 3.0);
+                const Vec3 q = v + (centroid - v) * std::pow(10.0, -15.0 + 9.0 * next());
+                const Vec3 d = normalize(cross(q - bound.center, unit()));
+                const Ray ray{q - d * (scale * (1.0 + 4.0 * next())), d};
+                const Interval range{0.0, kInfinity};
+                double t;
+                if (bound.clearly_missed_by(ray, range) &&
+                    intersect_watertight(ray, ShearedRay(ray), tris.vertex(tri, 0),
+                                         tris.vertex(tri, 1), tris.vertex(tri, 2), range, t))
+                    ++bad;
+            }
+    }
+    return bad;
+}
+
 // Direction grids (direction_grid.h) must list every primitive a ray of the cell
 // can hit. Around each of 100 apexes, 64 spheres are set tangent to a cell edge's
 // plane (or a face edge's) on one side or the other, within 1e-16..1e-9 of their
@@ -290,6 +335,8 @@ int main() {
         job.cancel();
     }
     if (int bad = bound_violations()) ++failures, std::printf("bounds reject hits: %d\n", bad);
+    if (int bad = mesh_bound_violations())
+        ++failures, std::printf("mesh bound rejects hits: %d\n", bad);
     if (int bad = grid_violations()) ++failures, std::printf("grids leave out hits: %d\n", bad);
     if (int bad = slab_disagreements()) ++failures, std::printf("slab tests disagree: %d\n", bad);
     std::printf("core smoke: %s\n", failures ? "FAILED" : "ok");

@@ -13,6 +13,11 @@ namespace tracer {
 
 namespace {
 
+// Covers the rounding of a vertex's distance from the bounding sphere's centre:
+// the difference, the squares, their sum and the square root each round by half
+// an ulp, so the computed distance is within 4 ulps of the true one; 16 is ample.
+constexpr double kVertexDistanceRounding = 1.0 + 16.0 * DBL_EPSILON;
+
 struct Box {
     Vec3 lo{kInfinity, kInfinity, kInfinity}, hi{-kInfinity, -kInfinity, -kInfinity};
 
@@ -171,6 +176,24 @@ int flatten(const std::vector<BuildNode> &built, int i, std::vector<BvhNode> &ou
     return index;
 }
 
+// A sphere around every triangle: centred in the root's box, out to the farthest
+// vertex (a triangle lies in the hull of its vertices). Half the box's diagonal
+// would do too, but for a round mesh that sphere is sqrt(3) times wider: three
+// times the cross-section, through which rays would reach the BVH and grid cells
+// would list it. The farthest vertex's distance is rounded up by
+// kVertexDistanceRounding, so the sphere holds every vertex exactly.
+BoundingSphere bounding_sphere(const TriangleSet &tris, const BuildNode &root) {
+    Vec3 lo{root.lo[0], root.lo[1], root.lo[2]}, hi{root.hi[0], root.hi[1], root.hi[2]};
+    const Vec3 center = (lo + hi) * 0.5;
+    double farthest = 0.0;
+    for (size_t tri = 0; tri < tris.size(); ++tri)
+        for (int c = 0; c < 3; ++c) {
+            const Vec3 r = tris.vertex(tri, c) - center;
+            farthest = std::max(farthest, dot(r, r));
+        }
+    return {center, std::sqrt(farthest) * kVertexDistanceRounding};
+}
+
 }  // namespace
 
 void Bvh::build(TriangleSet &tris) {
@@ -214,8 +237,7 @@ void Bvh::build(TriangleSet &tris) {
     else
         flatten(b.nodes, 0, nodes_);
     nodes_.shrink_to_fit();
-    Vec3 lo{root.lo[0], root.lo[1], root.lo[2]}, hi{root.hi[0], root.hi[1], root.hi[2]};
-    bound_ = {(lo + hi) * 0.5, 0.5 * length(hi - lo)};
+    bound_ = bounding_sphere(tris, root);
 }
 
 template <bool kAnyHit>

@@ -68,7 +68,7 @@ class Bvh {
     std::vector<BvhNode> nodes_;                     // empty when the root is a leaf
     float root_lo_[3][2] = {}, root_hi_[3][2] = {};  // the root's box, in both lanes
     int root_count_ = 0;    // triangles in the root when it is a leaf, else 0
-    BoundingSphere bound_;  // around the root's box: most rays miss a small mesh outright
+    BoundingSphere bound_;  // around every triangle: most rays miss a small mesh outright
 };
 
 }  // namespace tracer
