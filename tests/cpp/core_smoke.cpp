@@ -66,7 +66,7 @@ bool render(const Scene &s, int threads, std::vector<float> &image) {
     job.start();
     while (!job.wait(0.01)) {
     }
-    image = job.output().image;
+    image = job.take_output().image;
     for (float x : image)
         if (!std::isfinite(x)) return false;
     return true;

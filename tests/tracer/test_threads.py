@@ -1,9 +1,14 @@
 """Renders from several Python threads at once are safe and give the same bytes."""
 
+import math
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import pytest
+
 import tracer
+from tracer import _core
+from tracer.core_scene import build_core_scene
 
 SCENE = Path(__file__).parents[2] / "scenes" / "shadows-every-kind.toml"
 
@@ -41,3 +46,15 @@ def test_the_gil_is_released_while_rendering():
         t.join()
     assert result.seconds > 0.2
     assert len(ticks) > 50
+
+
+def test_a_job_hands_its_outputs_over_once_and_only_when_finished():
+    job = _core.RenderJob(build_core_scene(tracer.load_scene(SCENE), spp=1), 2)
+    with pytest.raises(RuntimeError, match="not finished"):
+        job.outputs()
+    job.start()
+    assert job.wait(math.inf)  # an unbounded wait ends with the render
+    image = job.outputs()[0]
+    assert image.shape[2] == 3 and image.any()
+    with pytest.raises(RuntimeError, match="already taken"):
+        job.outputs()

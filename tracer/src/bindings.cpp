@@ -109,11 +109,12 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
     return s;
 }
 
+// A numpy array that takes over the vector's buffer (no copy): the capsule owns it.
 template <typename T>
-nb::ndarray<nb::numpy, T> to_numpy(const std::vector<T> &v, std::initializer_list<size_t> shape) {
-    auto *copy = new std::vector<T>(v);
-    nb::capsule owner(copy, [](void *p) noexcept { delete static_cast<std::vector<T> *>(p); });
-    return nb::ndarray<nb::numpy, T>(copy->data(), shape, owner);
+nb::ndarray<nb::numpy, T> to_numpy(std::vector<T> &&v, std::initializer_list<size_t> shape) {
+    auto *owned = new std::vector<T>(std::move(v));
+    nb::capsule owner(owned, [](void *p) noexcept { delete static_cast<std::vector<T> *>(p); });
+    return nb::ndarray<nb::numpy, T>(owned->data(), shape, owner);
 }
 
 // Answers a batch of rays: nearest t (inf on a miss), object (-1), kind (-1), normal.
@@ -139,8 +140,8 @@ nb::tuple intersect_batch(const Scene &scene, Rows origins, Rows directions) {
             normal[3 * i] = nrm.x, normal[3 * i + 1] = nrm.y, normal[3 * i + 2] = nrm.z;
         }
     }
-    return nb::make_tuple(to_numpy(t, {n}), to_numpy(object, {n}), to_numpy(kind, {n}),
-                          to_numpy(normal, {n, 3}));
+    return nb::make_tuple(to_numpy(std::move(t), {n}), to_numpy(std::move(object), {n}),
+                          to_numpy(std::move(kind), {n}), to_numpy(std::move(normal), {n, 3}));
 }
 
 // Runs `query(ray, row)` over N rays without the GIL; returns an int32 (N,) array.
@@ -155,7 +156,7 @@ nb::ndarray<nb::numpy, int32_t> batch(Rows origins, Rows directions, Query query
         for (size_t i = 0; i < n; ++i)
             out[i] = query(Ray{vec_at(origins, i, 0), vec_at(directions, i, 0)}, i);
     }
-    return to_numpy(out, {n});
+    return to_numpy(std::move(out), {n});
 }
 
 }  // namespace
@@ -209,12 +210,15 @@ NB_MODULE(_core, m) {
         .def("cancel", &RenderJob::cancel)
         .def("cancelled", &RenderJob::cancelled)
         .def("progress", &RenderJob::progress)
-        .def("outputs", [](const RenderJob &job) {
-            const RenderOutput &o = job.output();
+        // The outputs move into the arrays (a 640 x 480 render's 8 MB are not
+        // copied), so they can be taken once, after wait() has returned true.
+        .def("outputs", [](RenderJob &job) {
             size_t h = job.scene().camera.height, w = job.scene().camera.width;
-            return nb::make_tuple(to_numpy(o.image, {h, w, 3}), to_numpy(o.object, {h, w}),
-                                  to_numpy(o.kinds, {h, w}), to_numpy(o.shadowed, {h, w}),
-                                  to_numpy(o.reflected, {h, w}), to_numpy(o.samples, {h, w}),
-                                  to_numpy(o.rays, {h, w}), to_numpy(o.decision, {h, w}));
+            RenderOutput o = job.take_output();
+            return nb::make_tuple(
+                to_numpy(std::move(o.image), {h, w, 3}), to_numpy(std::move(o.object), {h, w}),
+                to_numpy(std::move(o.kinds), {h, w}), to_numpy(std::move(o.shadowed), {h, w}),
+                to_numpy(std::move(o.reflected), {h, w}), to_numpy(std::move(o.samples), {h, w}),
+                to_numpy(std::move(o.rays), {h, w}), to_numpy(std::move(o.decision), {h, w}));
         });
 }

@@ -1,8 +1,10 @@
 #include "render.h"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "sampler.h"
 #include "shape.h"
@@ -37,20 +39,38 @@ RenderJob::~RenderJob() {
 void RenderJob::start() {
     driver_ = std::thread([this] {
         drive();
+        std::lock_guard<std::mutex> lock(done_mutex_);
         finished_ = true;
+        done_.notify_all();
     });
 }
 
 bool RenderJob::wait(double timeout_seconds) {
-    // Poll rather than block on a condition: the caller holds no lock and the
-    // poll interval bounds how soon a Ctrl-C in Python is seen.
-    using clock = std::chrono::steady_clock;
-    auto deadline = clock::now() + std::chrono::duration<double>(timeout_seconds);
-    while (!finished_ && clock::now() < deadline)
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    if (!finished_) return false;
+    // Blocks on the driver's signal for at most the timeout: the caller holds the
+    // GIL released and polls, so the timeout bounds how soon a Ctrl-C in Python
+    // is seen, while the end of the render wakes it at once.
+    {
+        std::unique_lock<std::mutex> lock(done_mutex_);
+        const auto done = [this] { return finished_; };
+        // An infinite (or absurd) timeout would overflow the clock: wait unbounded.
+        if (!(timeout_seconds < kLongestTimedWait))
+            done_.wait(lock, done);
+        else if (!done_.wait_for(
+                     lock, std::chrono::duration<double>(std::max(0.0, timeout_seconds)), done))
+            return false;
+    }
     if (driver_.joinable()) driver_.join();
     return true;
+}
+
+RenderOutput RenderJob::take_output() {
+    {
+        std::lock_guard<std::mutex> lock(done_mutex_);
+        if (!finished_) throw std::logic_error("the render has not finished");
+    }
+    if (taken_) throw std::logic_error("the render's outputs were already taken");
+    taken_ = true;
+    return std::move(out_);
 }
 
 void RenderJob::drive() {

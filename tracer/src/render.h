@@ -30,8 +30,10 @@
 
 #include <array>
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -60,8 +62,8 @@ enum PixelDecision : uint8_t {
     kRefined,   // the full spp, after the pilot
 };
 
-// A render running on worker threads. start() returns at once; wait() blocks for
-// at most a timeout so the caller can poll for progress and cancellation.
+// A render running on worker threads. start() returns at once; wait() blocks until
+// it ends or for at most a timeout, so the caller can poll for progress and cancellation.
 class RenderJob {
   public:
     static constexpr int kTileSize = 16;  // pixels; small enough to balance 2..64 cores
@@ -91,6 +93,9 @@ class RenderJob {
     static constexpr double kSoftEdgeContrast = 0.05;
     // The fewest strata per axis at which the pilot (about 2 samples per pixel) pays.
     static constexpr int kAdaptiveMinStrata = 2;
+    // wait() timeouts from this many seconds on (a year; inf included) mean no
+    // timeout: converted to the clock's ticks they could overflow.
+    static constexpr double kLongestTimedWait = 3.2e7;
 
     RenderJob(Scene scene, int threads);
     ~RenderJob();
@@ -102,7 +107,9 @@ class RenderJob {
     void cancel() { cancelled_ = true; }
     bool cancelled() const { return cancelled_; }
     double progress() const { return double(tiles_done_) / (tile_count_ * passes_); }
-    const RenderOutput &output() const { return out_; }
+    // The finished render's outputs, moved out: a second call throws, as does a
+    // call before wait() has returned true.
+    RenderOutput take_output();
     const Scene &scene() const { return scene_; }
 
   private:
@@ -154,7 +161,12 @@ class RenderJob {
     std::vector<uint64_t> centre_signature_;  // W x H
     std::thread driver_;
     std::atomic<int> tiles_done_{0};
-    std::atomic<bool> finished_{false};
+    // Set by the driver as its last act, under `done_mutex_`, and signalled, so a
+    // waiting caller wakes the moment the render ends rather than at its next poll.
+    std::mutex done_mutex_;
+    std::condition_variable done_;
+    bool finished_ = false;
+    bool taken_ = false;  // take_output() has moved out_ away
     std::atomic<bool> cancelled_{false};
 };
 
