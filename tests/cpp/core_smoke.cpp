@@ -152,6 +152,21 @@ int bound_violations() {
     return bad;
 }
 
+// `faces` triangles between random ones of `vertices` points at 0.5 to 1 times
+// `scale` from `centre`, alternately in a mesh group and a lone-triangle group.
+TriangleSet random_mesh(Random &random, Vec3 centre, double scale, int vertices, int faces) {
+    TriangleSet tris;
+    for (int v = 0; v < vertices; ++v)
+        tris.vertices.push_back(centre + random.unit() * (scale * (0.5 + 0.5 * random.next())));
+    for (int f = 0; f < faces; ++f) {
+        for (int c = 0; c < 3; ++c)
+            tris.indices.push_back(int(vertices * random.next()) % vertices);
+        tris.group.push_back(f % 2);
+    }
+    tris.groups = {{0, 0, kMesh}, {0, 1, kTriangle}};
+    return tris;
+}
+
 // The BVH's bounding sphere (Bvh::bound) holds every triangle: rays grazing each
 // mesh's triangles just inside their corners, the corners that lie farthest out,
 // are never rejected where the triangle's own test hits. Meshes of random
@@ -165,14 +180,7 @@ int mesh_bound_violations() {
     for (int m = 0; m < 200; ++m) {
         const double scale = std::pow(10.0, 4.0 * next() - 2.0);
         const Vec3 centre = unit() * (std::pow(10.0, 6.0 * next()) * next());
-        TriangleSet tris;
-        for (int v = 0; v < 24; ++v)
-            tris.vertices.push_back(centre + unit() * (scale * (0.5 + 0.5 * next())));
-        for (int f = 0; f < 16; ++f) {
-            for (int c = 0; c < 3; ++c) tris.indices.push_back(int(24 * next()) % 24);
-            tris.group.push_back(0);
-        }
-        tris.groups.push_back({0, 0, kMesh});
+        TriangleSet tris = random_mesh(random, centre, scale, 24, 16);
         Bvh bvh;
         bvh.build(tris);
         const BoundingSphere &bound = bvh.bound();
@@ -193,6 +201,39 @@ int mesh_bound_violations() {
                                          tris.vertex(tri, 1), tris.vertex(tri, 2), range, t))
                     ++bad;
             }
+    }
+    return bad;
+}
+
+// A shadow query's answer does not depend on the blocker it tries first
+// (blocker_cache.h): segments through random meshes, each asked without a hint
+// and with a random triangle, the last blocker or the skipped triangle as one.
+// Returns the number of queries whose answers differ.
+int blocker_disagreements() {
+    Random random{17};
+    auto next = [&] { return random.next(); };
+    auto unit = [&] { return random.unit(); };
+    int bad = 0;
+    for (int m = 0; m < 100; ++m) {
+        TriangleSet tris = random_mesh(random, {0, 0, 0}, 1.0, 30, 40);
+        Bvh bvh;
+        bvh.build(tris);
+        const int count = int(tris.size());
+        int32_t last = -1;
+        for (int r = 0; r < 200; ++r) {
+            const Vec3 o = unit() * (1.0 + 2.0 * next()), target = unit() * (0.3 * next());
+            const Ray ray{o, target - o};
+            const Interval range{0.0, next() < 0.5 ? 1.0 : kInfinity};
+            const int skip_tri = next() < 0.3 ? int(count * next()) % count : -1;
+            const int skip_kind = next() < 0.2 ? kTriangle : -1;
+            const bool plain =
+                bvh.occluded(tris, ray, range, TriangleTest::kWatertight, skip_tri, skip_kind);
+            int32_t hints[3] = {int32_t(int(count * next()) % count), last, int32_t(skip_tri)};
+            for (int32_t &hint : hints)
+                bad += bvh.occluded(tris, ray, range, TriangleTest::kWatertight, skip_tri,
+                                    skip_kind, &hint) != plain;
+            bvh.occluded(tris, ray, range, TriangleTest::kWatertight, skip_tri, skip_kind, &last);
+        }
     }
     return bad;
 }
@@ -337,6 +378,8 @@ int main() {
     if (int bad = bound_violations()) ++failures, std::printf("bounds reject hits: %d\n", bad);
     if (int bad = mesh_bound_violations())
         ++failures, std::printf("mesh bound rejects hits: %d\n", bad);
+    if (int bad = blocker_disagreements())
+        ++failures, std::printf("blocker hints change shadows: %d\n", bad);
     if (int bad = grid_violations()) ++failures, std::printf("grids leave out hits: %d\n", bad);
     if (int bad = slab_disagreements()) ++failures, std::printf("slab tests disagree: %d\n", bad);
     std::printf("core smoke: %s\n", failures ? "FAILED" : "ok");

@@ -86,7 +86,7 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
         s.materials.push_back({vec_at(materials, i, 0), materials(i, 3), vec_at(materials, i, 4),
                                materials(i, 7) != 0.0});
     require_columns(lights, 6, "lights");
-    if (lights.shape(0) > 32) throw std::invalid_argument("at most 32 lights");
+    if (lights.shape(0) > size_t(kMaxLights)) throw std::invalid_argument("at most 32 lights");
     for (size_t i = 0; i < lights.shape(0); ++i)
         s.lights.push_back({vec_at(lights, i, 0), vec_at(lights, i, 3) * faults.light_scale});
     require_columns(camera, 12, "camera");

@@ -254,8 +254,9 @@ bool Bvh::test_leaf(const TriangleSet &tris, const Ray &ray, const ShearedRay &s
                        : tutorial::triangle(ray, v0, v1, v2, range, t);
         if (!hit) continue;
         found = true;
+        tri = i;
         if (kAnyHit) return true;
-        range.hi = t, tri = i;
+        range.hi = t;
     }
     return false;
 }
@@ -333,9 +334,22 @@ bool Bvh::intersect(const TriangleSet &tris, const Ray &ray, Interval range, Tri
 }
 
 bool Bvh::occluded(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,
-                   int skip_tri, int skip_kind) const {
-    int tri;
-    return traverse<true>(tris, ray, range, test, skip_tri, skip_kind, tri);
+                   int skip_tri, int skip_kind, int32_t *last) const {
+    if (test != TriangleTest::kWatertight) last = nullptr;
+    // Step 1: the last blocker, under the skips the traversal would apply to it.
+    if (last && *last >= 0 && *last != skip_tri &&
+        tris.groups[tris.group[*last]].kind != skip_kind) {
+        const int i = *last;
+        double t;
+        if (intersect_watertight(ray, ShearedRay(ray), tris.vertex(i, 0), tris.vertex(i, 1),
+                                 tris.vertex(i, 2), range, t))
+            return true;
+    }
+    // Step 2: the tree, remembering what blocked the ray.
+    int tri = -1;
+    const bool blocked = traverse<true>(tris, ray, range, test, skip_tri, skip_kind, tri);
+    if (last && blocked) *last = tri;
+    return blocked;
 }
 
 }  // namespace tracer

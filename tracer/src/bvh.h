@@ -44,9 +44,12 @@ class Bvh {
                    int skip_tri, double &t_hit, int &tri) const;
 
     // Any triangle hit in range, skipping triangle `skip_tri` and triangles whose
-    // group kind is `skip_kind` (a planted fault).
+    // group kind is `skip_kind` (a planted fault). With `last`, the triangle it
+    // holds (-1: none) is tested first, and it receives the blocker found
+    // (blocker_cache.h); only the watertight test, which the traversal's bounds
+    // are conservative for, uses it.
     bool occluded(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,
-                  int skip_tri, int skip_kind) const;
+                  int skip_tri, int skip_kind, int32_t *last = nullptr) const;
 
     size_t node_count() const {  // boxes: each inner node's two and the root's
         return nodes_.empty() ? (root_count_ > 0) : 2 * nodes_.size() + 1;

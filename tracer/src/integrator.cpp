@@ -12,7 +12,7 @@ namespace {
 // Direct light at a front-side hit p with shading normal n, from every light whose
 // open segment to p is unoccluded. Sets bit i of `shadowed` for an occluded light i.
 Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Material &m,
-                  uint32_t &shadowed, uint32_t &rays) {
+                  uint32_t &shadowed, uint32_t &rays, BlockerCache *blockers) {
     Vec3 sum;
     const Faults &f = scene.faults;
     // The arrays are read once: the compiler cannot tell that the stores below
@@ -40,7 +40,8 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
             Candidates only;
             const bool listed = grids && grids[i].candidates(-shadow.ray.d, only);
             if (scene.occluded(shadow.ray, shadow.range, shadow.skip, shadow.clear_of_triangles,
-                               listed ? &only : nullptr)) {
+                               listed ? &only : nullptr,
+                               blockers ? &blockers->triangle[i] : nullptr)) {
                 blocked |= 1u << i;
                 continue;
             }
@@ -58,7 +59,7 @@ Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Materia
 }  // namespace
 
 PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidates *camera_cell,
-                      bool signature) {
+                      bool signature, BlockerCache *blockers) {
     PathRecord rec;
     Vec3 throughput{1, 1, 1};
     // The ray of each bounce: the camera's, read where the caller built it (a copy
@@ -109,7 +110,8 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidate
         uint32_t shadowed = 0;
         const bool shows = m.shows_direct_light();
         if (shows || depth == 0)
-            rec.radiance += throughput * direct_light(scene, hit, p, n, m, shadowed, rec.rays);
+            rec.radiance +=
+                throughput * direct_light(scene, hit, p, n, m, shadowed, rec.rays, blockers);
         if (shows && signature) rec.signature = mix64(rec.signature ^ shadowed);
         if (depth == 0) rec.shadowed = shadowed;
         // Step 4: one mirror ray, unless the path has hit max_depth surfaces.

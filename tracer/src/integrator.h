@@ -4,6 +4,7 @@
 
 #include <cstdint>
 
+#include "blocker_cache.h"
 #include "scene.h"
 
 namespace tracer {
@@ -27,8 +28,10 @@ struct PathRecord {
 // pieces and reloaded them in others, a failed store forward per sample.)
 // The camera ray starts at scene.camera.position: the camera's direction grid
 // (direction_grid.h) lists what it can meet from there, in `camera_cell` where the
-// caller holds that list for a whole pixel, else looked up here.
+// caller holds that list for a whole pixel, else looked up here. Shadow rays try
+// the blockers in `blockers` first, where the caller keeps them (blocker_cache.h).
 PathRecord trace_path(const Scene &scene, const Ray &camera_ray,
-                      const Candidates *camera_cell = nullptr, bool signature = true);
+                      const Candidates *camera_cell = nullptr, bool signature = true,
+                      BlockerCache *blockers = nullptr);
 
 }  // namespace tracer

@@ -76,27 +76,28 @@ RenderOutput RenderJob::take_output() {
 void RenderJob::drive() {
     const int full = n_ * n_;
     if (passes_ == 1) {
-        run_pass([&](int x, int y) { store(x, y, trace_pixel(x, y, n_, 0), full); });
+        run_pass(
+            [&](int x, int y, BlockerCache &b) { store(x, y, trace_pixel(x, y, n_, 0, b), full); });
         return;
     }
     const size_t w = scene_.camera.width, h = scene_.camera.height;
     corners_.assign((w + 1) * (h + 1), CornerSample{});
     centre_signature_.assign(w * h, 0);
     // Step 1: the pilot, every corner and every centre.
-    run_pass([&](int x, int y) { trace_pilot(x, y); });
+    run_pass([&](int x, int y, BlockerCache &b) { trace_pilot(x, y, b); });
     if (cancelled_) return;
     // Step 2: the pilot's quadrature where it holds, else the full spp. A pixel
     // that agrees with itself but not with a neighbour is first verified with
     // fewer jittered samples: only if one of them sees another path does it
     // take the full spp.
     const int verify = std::max(1, n_ / kVerifyDivisor);
-    run_pass([&](int x, int y) {
+    run_pass([&](int x, int y, BlockerCache &blockers) {
         Vec3 value;
         size_t p = size_t(y) * w + x;
         Pilot verdict = judge_pilot(x, y, value);
         PixelDecision decision = kKept;
         if (verdict == Pilot::kSoftEdge || verdict == Pilot::kVerify) {
-            PixelSum check = trace_pixel(x, y, verify, kVerifyStream);
+            PixelSum check = trace_pixel(x, y, verify, kVerifyStream, blockers);
             if (verdict == Pilot::kSoftEdge && soft(check, verify * verify)) {
                 out_.decision[p] = kSoftEdge;
                 return store(x, y, check, verify * verify);
@@ -112,25 +113,26 @@ void RenderJob::drive() {
             for (int c = 0; c < 3; ++c) out_.image[p * 3 + c] = float(value[c]);
         } else {
             out_.decision[p] = kRefined;
-            store(x, y, trace_pixel(x, y, n_, 0), full);
+            store(x, y, trace_pixel(x, y, n_, 0, blockers), full);
         }
     });
 }
 
-void RenderJob::run_pass(const std::function<void(int, int)> &pixel) {
+void RenderJob::run_pass(const PixelFn &pixel) {
     std::atomic<int> next{0};
     std::vector<std::thread> pool;
     for (int i = 0; i < threads_; ++i)
         pool.emplace_back([&] {
+            BlockerCache blockers;
             for (int tile; !cancelled_ && (tile = next++) < tile_count_;) {
-                for_tile(tile, pixel);
+                for_tile(tile, pixel, blockers);
                 ++tiles_done_;
             }
         });
     for (auto &t : pool) t.join();
 }
 
-void RenderJob::for_tile(int tile, const std::function<void(int, int)> &pixel) {
+void RenderJob::for_tile(int tile, const PixelFn &pixel, BlockerCache &blockers) {
     int x0 = (tile % tiles_x_) * kTileSize, y0 = (tile / tiles_x_) * kTileSize;
     int x1 = std::min(x0 + kTileSize, scene_.camera.width);
     int y1 = std::min(y0 + kTileSize, scene_.camera.height);
@@ -138,7 +140,7 @@ void RenderJob::for_tile(int tile, const std::function<void(int, int)> &pixel) {
     for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x) {
             if (cancelled_.load(std::memory_order_relaxed)) return;
-            pixel(x, y);
+            pixel(x, y, blockers);
         }
 }
 
@@ -148,13 +150,14 @@ Ray RenderJob::film_ray(double fx, double fy) const {
     return scene_.camera.generate(fx + shift, fy);
 }
 
-PathRecord RenderJob::trace_point(double fx, double fy, const Candidates *cell) const {
+PathRecord RenderJob::trace_point(double fx, double fy, BlockerCache &blockers,
+                                  const Candidates *cell) const {
     Ray ray = film_ray(fx, fy);
     // The tutorial's single-precision tests run as the tutorial runs them, on unit
     // rays: their rounding, and so what the hard-case suite shows of them, depends
     // on the length.
     if (scene_.numerics.tutorial_intersect) ray.d = normalize(ray.d);
-    return trace_path(scene_, ray, cell, signatures());
+    return trace_path(scene_, ray, cell, signatures(), &blockers);
 }
 
 // The camera grid's list for every ray through pixel (x, y), where the rays
@@ -166,7 +169,8 @@ bool RenderJob::pixel_cell(int x, int y, Candidates &cell) const {
     return scene_.camera_grid.candidates_of_cone(corners, 4, cell);
 }
 
-RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t stream) const {
+RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t stream,
+                                           BlockerCache &blockers) const {
     const uint64_t key = pixel_key(scene_.settings.seed, uint64_t(y) * scene_.camera.width + x);
     const int central = (strata / 2) * strata + strata / 2;  // stratum nearest the centre
     PixelSum sum;
@@ -181,8 +185,8 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t st
         for (int sx = 0; sx < strata; ++sx, ++s) {
             double u, v;
             jitter(key, stream + uint64_t(s), u, v);
-            PathRecord rec =
-                trace_point(x + (sx + u) * width, y + (sy + v) * width, shared ? &cell : nullptr);
+            PathRecord rec = trace_point(x + (sx + u) * width, y + (sy + v) * width, blockers,
+                                         shared ? &cell : nullptr);
             sum.radiance += rec.radiance;
             sum.rays += rec.rays;
             if (rec.first.kind >= 0) sum.kinds |= uint8_t(1u << rec.first.kind);
@@ -212,11 +216,11 @@ void RenderJob::store(int x, int y, const PixelSum &sum, int samples) {
     out_.rays[p] += sum.rays;
 }
 
-void RenderJob::trace_pilot(int x, int y) {
+void RenderJob::trace_pilot(int x, int y, BlockerCache &blockers) {
     const int w = scene_.camera.width, h = scene_.camera.height;
     size_t p = size_t(y) * w + x;
     // The centre, whose record fills the masks and, for now, the image.
-    PathRecord centre = trace_point(x + 0.5, y + 0.5);
+    PathRecord centre = trace_point(x + 0.5, y + 0.5, blockers);
     PixelSum sum;
     sum.radiance = centre.radiance;
     sum.rays = centre.rays;
@@ -230,7 +234,7 @@ void RenderJob::trace_pilot(int x, int y) {
     // the ones beyond, so that every corner is traced once and counted once.
     for (int cy = y; cy <= y + (y == h - 1); ++cy)
         for (int cx = x; cx <= x + (x == w - 1); ++cx) {
-            PathRecord rec = trace_point(cx, cy);
+            PathRecord rec = trace_point(cx, cy, blockers);
             CornerSample &c = corners_[size_t(cy) * (w + 1) + cx];
             for (int k = 0; k < 3; ++k) c.radiance[k] = float(rec.radiance[k]);
             c.signature = rec.signature;

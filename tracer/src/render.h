@@ -134,14 +134,17 @@ class RenderJob {
     };
 
     void drive();
-    void run_pass(const std::function<void(int, int)> &pixel);
-    void for_tile(int tile, const std::function<void(int, int)> &pixel);
-    PixelSum trace_pixel(int x, int y, int strata, uint64_t stream) const;
+    // A pass calls `pixel` on every pixel, each worker with its own blocker cache.
+    using PixelFn = std::function<void(int, int, BlockerCache &)>;
+    void run_pass(const PixelFn &pixel);
+    void for_tile(int tile, const PixelFn &pixel, BlockerCache &blockers);
+    PixelSum trace_pixel(int x, int y, int strata, uint64_t stream, BlockerCache &blockers) const;
     Ray film_ray(double fx, double fy) const;
-    PathRecord trace_point(double fx, double fy, const Candidates *cell = nullptr) const;
+    PathRecord trace_point(double fx, double fy, BlockerCache &blockers,
+                           const Candidates *cell = nullptr) const;
     bool pixel_cell(int x, int y, Candidates &cell) const;
     void store(int x, int y, const PixelSum &sum, int samples);
-    void trace_pilot(int x, int y);
+    void trace_pilot(int x, int y, BlockerCache &blockers);
     std::array<const CornerSample *, 4> corners_of(int x, int y) const;
     bool pilot_agrees(int x, int y) const;
     Pilot judge_pilot(int x, int y, Vec3 &value) const;

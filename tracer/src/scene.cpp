@@ -103,7 +103,7 @@ bool intersect_kinds(const Scene &s, const Ray &ray, Interval range, double &t_h
 // Whether anything blocks the ray, kind by kind; a planted fault may ignore one kind.
 template <bool kTutorial, typename Ids>
 bool occluded_kinds(const Scene &s, const Ray &ray, Interval range, PrimRef skip,
-                    bool clear_of_triangles, Bounded<Ids> which) {
+                    bool clear_of_triangles, Bounded<Ids> which, int32_t *last_triangle) {
     const int ignore = s.faults.shadow_ignores_kind;
     if (ignore != kSphere && any_of<kTutorial>(s.spheres, kSphere, skip, ray, range, which.spheres))
         return true;
@@ -115,7 +115,8 @@ bool occluded_kinds(const Scene &s, const Ray &ray, Interval range, PrimRef skip
         any_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, which.cylinders))
         return true;
     if (clear_of_triangles || !which.triangles) return false;
-    return s.bvh.occluded(s.triangles, ray, range, s.triangle_test, skip.triangle_index(), ignore);
+    return s.bvh.occluded(s.triangles, ray, range, s.triangle_test, skip.triangle_index(), ignore,
+                          last_triangle);
 }
 
 }  // namespace
@@ -132,13 +133,17 @@ bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hi
 }
 
 TRACER_INLINE_LTO bool Scene::occluded(const Ray &ray, const Interval &range, PrimRef skip,
-                                       bool clear_of_triangles, const Candidates *only) const {
+                                       bool clear_of_triangles, const Candidates *only,
+                                       int32_t *last_triangle) const {
     if (only)
-        return occluded_kinds<false>(*this, ray, range, skip, clear_of_triangles, listed(*only));
+        return occluded_kinds<false>(*this, ray, range, skip, clear_of_triangles, listed(*only),
+                                     last_triangle);
     if (!shapes.empty()) return occluded_shapes(*this, ray, range, skip, clear_of_triangles);
     return numerics.tutorial_intersect
-               ? occluded_kinds<true>(*this, ray, range, skip, clear_of_triangles, every())
-               : occluded_kinds<false>(*this, ray, range, skip, clear_of_triangles, every());
+               ? occluded_kinds<true>(*this, ray, range, skip, clear_of_triangles, every(),
+                                      last_triangle)
+               : occluded_kinds<false>(*this, ray, range, skip, clear_of_triangles, every(),
+                                       last_triangle);
 }
 
 void Scene::build_direction_grids() {

@@ -37,6 +37,9 @@ struct Material {
     }
 };
 
+// Lights a scene may hold: PathRecord::shadowed keeps a bit per light.
+constexpr int kMaxLights = 32;
+
 struct PointLight {
     Vec3 position;
     Vec3 intensity;  // radiant intensity per channel: intensity * color
@@ -150,8 +153,11 @@ struct Scene {
     // The range comes by reference: passed by value (two registers), GCC stored
     // its halves apart and reloaded them as one, a failed store-to-load forward
     // on every shadow ray (perf: a third of this function's samples on it).
+    // With `last_triangle`, the triangle that blocked the last such query is tried
+    // first and replaced by this one's blocker (Bvh::occluded, blocker_cache.h).
     bool occluded(const Ray &ray, const Interval &range, PrimRef skip = {},
-                  bool clear_of_triangles = false, const Candidates *only = nullptr) const;
+                  bool clear_of_triangles = false, const Candidates *only = nullptr,
+                  int32_t *last_triangle = nullptr) const;
 
     // Whether a segment leaving a front face of `from` (shading normal n) towards a
     // point in front of it is clear of every triangle: `from` is a face of the
