@@ -15,6 +15,7 @@ find_package(nanobind CONFIG REQUIRED)
 add_library(tracer_core STATIC
   tracer/src/bvh.cpp
   tracer/src/direction_grid.cpp
+  tracer/src/mirror_grid.cpp
   tracer/src/scene.cpp
   tracer/src/integrator.cpp
   tracer/src/queries.cpp

@@ -8,7 +8,9 @@ its BVH; a scene without reflective materials traces no
 reflected rays; triangles go into a BVH, analytic primitives are tested in a
 flat loop by kind; camera and shadow rays test only the bounded primitives that
 lie in their direction from the camera or their light (direction grids, the
-core's direction_grid.h). `tracer render --explain` prints the plan.
+core's direction_grid.h), and so do camera rays reflected off a mirror plane,
+from the camera's image across it (mirror_grid.h). `tracer render --explain`
+prints the plan.
 """
 
 from __future__ import annotations
@@ -28,6 +30,8 @@ _SELF_UNSHADOWED = (Sphere, Plane, InfiniteCylinder, FiniteCylinder, Triangle)
 # The most spheres, finite and infinite cylinders a direction grid takes (the
 # core's DirectionGrid::kMaxPrimitives): its build tests each in each of its 6144 cells.
 GRID_MAX_PRIMITIVES = 64
+# The most reflective planes given a mirror grid (the core's Scene::kMaxMirrorGrids).
+MIRROR_GRID_MAX_PLANES = 8
 
 
 @dataclass(frozen=True)
@@ -44,6 +48,9 @@ class Plan:
     # Camera and shadow rays test only the bounded primitives in their direction.
     direction_grids: bool = False
     grid_reason: str = ""
+    # Reflective planes whose reflections of camera rays look their candidates up
+    # by direction from the camera's mirror image (the core's mirror_grid.h).
+    mirror_planes: int = 0
 
 
 # The specialisations by name, for turning one off at a time (the bench does).
@@ -81,6 +88,7 @@ def make_plan(scene: Scene, specialise: bool | Collection[str] = True) -> Plan:
     analytic = sum(not isinstance(o, Mesh | Triangle) for o in objects)
     behind = "mesh-behind-facets" in allowed and shadow and _sole_mesh_behind_its_facets(objects)
     grids, grid_why = _direction_grids(objects, "direction-grids" in allowed)
+    mirrors = sum(isinstance(o, Plane) and o.material in reflective for o in objects)
     return Plan(
         shadow,
         why,
@@ -91,6 +99,7 @@ def make_plan(scene: Scene, specialise: bool | Collection[str] = True) -> Plan:
         behind,
         direction_grids=grids,
         grid_reason=grid_why,
+        mirror_planes=min(mirrors, MIRROR_GRID_MAX_PLANES) if grids and reflection else 0,
     )
 
 
@@ -136,9 +145,16 @@ def _grid_line(plan: Plan, numerics: str) -> str:
         return "direction grids: none, the tutorial's float tests can hit outside a bound"
     if not plan.direction_grids:
         return f"direction grids: none, {plan.grid_reason}"
+    mirrors = (
+        f"; reflections of camera rays off {plan.mirror_planes} mirror plane"
+        + ("s" if plan.mirror_planes > 1 else "")
+        + " test only what lies in their direction from the camera's image"
+        if plan.mirror_planes
+        else ""
+    )
     return (
         "direction grids: camera and shadow rays test only what lies in their direction "
-        f"({plan.grid_reason}; planes always)"
+        f"({plan.grid_reason}; planes always){mirrors}"
     )
 
 

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "direction_grid.h"
+#include "mirror_grid.h"
 #include "offset.h"
 #include "queries.h"
 #include "render.h"
@@ -238,6 +239,24 @@ int blocker_disagreements() {
     return bad;
 }
 
+// An edge of a direction grid's cell, at u = -1 + 2 b / n in the coordinates of
+// a random cube face: a direction on it, the normal of its plane through the
+// apex, and the coordinate axis lying in that plane with its direction there.
+struct CellEdge {
+    Vec3 along, across, in_plane;
+    int axis;
+};
+CellEdge cell_edge(Random &random) {
+    const int n = DirectionGrid::kCells;
+    const int face = int(6 * random.next()) % 6, a = face / 2;
+    const int b = int((n + 1) * random.next()) % (n + 1);
+    const double s = face % 2 ? -1.0 : 1.0, ub = -1.0 + 2.0 * b / n, v = 2.0 * random.next() - 1.0;
+    return {
+        normalize(axis_vector(a, s) + axis_vector((a + 1) % 3, ub) + axis_vector((a + 2) % 3, v)),
+        normalize(axis_vector((a + 1) % 3, 1.0) - axis_vector(a, s * ub)),
+        normalize(axis_vector(a, s) + axis_vector((a + 1) % 3, ub)), (a + 2) % 3};
+}
+
 // Direction grids (direction_grid.h) must list every primitive a ray of the cell
 // can hit. Around each of 100 apexes, 64 spheres are set tangent to a cell edge's
 // plane (or a face edge's) on one side or the other, within 1e-16..1e-9 of their
@@ -266,13 +285,9 @@ int grid_violations() {
         std::vector<InfiniteCylinder> axes;
         std::vector<Vec3> along(spheres), across(spheres);
         for (int j = 0; j < spheres; ++j) {
-            // Step 1: an edge of a cell in face coordinates, u = -1 + 2 b / n, a
-            // direction on it, and the normal of the edge's plane through the apex.
-            const int face = int(6 * next()) % 6, a = face / 2, b = int((n + 1) * next()) % (n + 1);
-            const double s = face % 2 ? -1.0 : 1.0, ub = -1.0 + 2.0 * b / n, v = 2.0 * next() - 1.0;
-            along[j] = normalize(axis_vector(a, s) + axis_vector((a + 1) % 3, ub) +
-                                 axis_vector((a + 2) % 3, v));
-            across[j] = normalize(axis_vector((a + 1) % 3, 1.0) - axis_vector(a, s * ub));
+            // Step 1: an edge of a cell, a direction on it and its plane's normal.
+            const CellEdge edge = cell_edge(random);
+            along[j] = edge.along, across[j] = edge.across;
             // Step 2: a sphere tangent to that plane, on either side.
             const double far = std::pow(10.0, 3.0 * next() - 1.0);
             const double radius = far * std::pow(10.0, -3.0 * next() - 0.3);
@@ -282,9 +297,9 @@ int grid_violations() {
                 {apex + along[j] * far + across[j] * (side * radius * (1.0 + gap)), radius});
             // The axis (a + 2) lies in the edge's plane: across it the plane is a
             // line, and the cylinder's disc touches it as the sphere does.
-            const Vec3 in_plane = normalize(axis_vector(a, s) + axis_vector((a + 1) % 3, ub));
+            const Vec3 in_plane = edge.in_plane;
             axes.push_back({apex + in_plane * far + across[j] * (side * radius * (1.0 + gap)),
-                            radius, (a + 2) % 3});
+                            radius, edge.axis});
         }
         const DirectionGrid from(apex, bounds, {}, axes, nullptr, false);
         const DirectionGrid to(apex, bounds, {}, axes, nullptr, true);
@@ -307,6 +322,79 @@ int grid_violations() {
                     bad += misses(only, j, sphere, cylinder, shadow, {0.0, kShadowSegmentEnd});
             }
         }
+    }
+    return bad;
+}
+
+// A mirror grid (mirror_grid.h) must list every sphere a reflected camera ray can
+// hit. Around each of 200 random planes, through points up to 3e3 from the
+// origin (where the spawn offset, relative to the hit point, outgrows a grid's
+// own slack), and cameras in front of them, 32 spheres are set in front of the
+// plane tangent to a cell edge's plane through the camera's image, within
+// 1e-16..1e-3 of their radius on either side (within and past the grid's own
+// margins and its reach); lines from the image along the
+// edge, nudged by 1e-16..1e-10, are traced as the integrator traces them: the
+// camera ray to where the line crosses the plane, reflected there and spawned
+// off the plane, and every other one moved off that path. Returns the number of
+// sphere hits the grid leaves out; `vouched` counts the unmoved rays it listed
+// candidates for.
+int mirror_violations(int &vouched) {
+    Random random{19};
+    auto next = [&] { return random.next(); };
+    auto unit = [&] { return random.unit(); };
+    int bad = 0;
+    vouched = 0;
+    for (int k = 0; k < 200; ++k) {
+        // Step 1: the plane, the camera and its image.
+        const Vec3 n = unit(), base = unit() * std::pow(10.0, 3.5 * next());
+        const double scale = 0.5 + next();
+        const Plane plane = Plane::from_coefficients(n * scale, -dot(n, base) * scale);
+        const Vec3 camera = base + n * (0.5 + 5.0 * next()) + cross(n, unit()) * (4.0 * next());
+        const Vec3 image = camera - plane.n * (2.0 * (dot(plane.n, camera) + plane.d));
+        auto height = [&](Vec3 x) { return dot(plane.n, x) + plane.d; };
+        // Step 2: spheres tangent to cell-edge planes, wholly in front of the plane.
+        std::vector<BoundingSphere> spheres;
+        std::vector<CellEdge> edges;
+        while (spheres.size() < 32) {
+            const CellEdge edge = cell_edge(random);
+            const double far = 2.0 + 20.0 * next(),
+                         radius = far * std::pow(10.0, -2.0 * next() - 1.0);
+            const double side = next() < 0.5 ? -1.0 : 1.0;
+            const double gap = std::pow(10.0, -16.0 + 13.0 * next()) * (next() < 0.5 ? -1.0 : 1.0);
+            const Vec3 c = image + edge.along * far + edge.across * (side * radius * (1.0 + gap));
+            if (!(height(c) > 1.5 * radius)) continue;
+            spheres.push_back({c, radius}), edges.push_back(edge);
+        }
+        const MirrorGrid grid(plane, camera, spheres, {}, {}, nullptr);
+        for (int j = 0; j < 32; ++j)
+            for (int r = 0; r < 8; ++r) {
+                // Step 3: a line from the image along the edge, nudged to either
+                // side, and where it crosses the plane.
+                const double nudge =
+                    std::pow(10.0, -16.0 + 6.0 * next()) * (next() < 0.5 ? -1.0 : 1.0);
+                const Vec3 g = edges[j].along + edges[j].across * nudge;
+                const double s = -height(image) / dot(plane.n, g);
+                if (!(s > 0.0)) continue;
+                // Step 4: the camera ray to that point, reflected and spawned.
+                const Vec3 cross_at = image + g * s;
+                const Vec3 dir = normalize(cross_at - camera);
+                const Vec3 p = plane.project(camera + dir * length(cross_at - camera));
+                const Vec3 out = dir - plane.n * (2.0 * dot(dir, plane.n));
+                // Every other ray is moved off that path by 1e-6..1e-2, as a deeper
+                // bounce would be: the grid must refuse it or still list the sphere.
+                const bool moved = r % 2 == 1;
+                const Vec3 shift = moved ? unit() * std::pow(10.0, -6.0 + 4.0 * next()) : Vec3{};
+                const Ray ray{offset_origin(p, plane.n, out) + shift, out};
+                Candidates only;
+                if (!grid.candidates(ray, only)) continue;
+                vouched += !moved;
+                double t;
+                const bool listed = std::find(only.spheres, only.spheres + only.sphere_count, j) !=
+                                    only.spheres + only.sphere_count;
+                if (!listed && Sphere::at(spheres[j].center, spheres[j].radius)
+                                   .intersect(ray, {0.0, kInfinity}, t))
+                    ++bad;
+            }
     }
     return bad;
 }
@@ -380,6 +468,10 @@ int main() {
         ++failures, std::printf("mesh bound rejects hits: %d\n", bad);
     if (int bad = blocker_disagreements())
         ++failures, std::printf("blocker hints change shadows: %d\n", bad);
+    int vouched = 0;
+    if (int bad = mirror_violations(vouched))
+        ++failures, std::printf("mirror grids leave out hits: %d\n", bad);
+    if (vouched < 20000) ++failures, std::printf("mirror grids vouched for %d rays\n", vouched);
     if (int bad = grid_violations()) ++failures, std::printf("grids leave out hits: %d\n", bad);
     if (int bad = slab_disagreements()) ++failures, std::printf("slab tests disagree: %d\n", bad);
     std::printf("core smoke: %s\n", failures ? "FAILED" : "ok");

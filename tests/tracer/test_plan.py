@@ -66,17 +66,21 @@ def test_direction_grids_leave_every_scene_the_same_bytes():
     # from the origin, tiny far spheres, an occluder near its light) included. At 9
     # spp a pixel's camera rays share one lookup, its corners' (render.cpp's
     # pixel_cell), which must hold for every ray between them.
+    # Camera rays reflected off a mirror plane test only what lies in their
+    # direction from the camera's image (mirror_grid.h), as rays passing near it.
     paths = sorted(SCENES.glob("*.toml")) + sorted((SCENES / "bench").glob("*.toml"))
-    gridded = 0
+    gridded = mirrored = 0
     for path in paths:
         scene = tracer.load_scene(path)
         plan = tracer.make_plan(scene)
         gridded += plan.direction_grids
+        mirrored += plan.mirror_planes > 0
         for spp in (1, 9):
             listed = tracer.render(scene, spp=spp, threads=2)
             full = tracer.render(scene, spp=spp, threads=2, specialise=False)
             assert _masks(listed) == _masks(full), (path.name, spp)
     assert gridded >= 20  # the scenes with spheres, cylinders or triangles
+    assert mirrored >= 3  # those with a reflective plane as well
 
 
 def test_direction_grids_are_explained_and_stay_off_where_they_cannot_hold():
@@ -85,6 +89,10 @@ def test_direction_grids_are_explained_and_stay_off_where_they_cannot_hold():
     assert plan.direction_grids
     line = next(x for x in tracer.explain(plan, False, "robust", None) if "direction" in x)
     assert "test only what lies in their direction" in line
+    showcase = tracer.make_plan(tracer.load_scene(SCENES / "bench" / "showcase-640.toml"))
+    assert showcase.mirror_planes == 1
+    lines = tracer.explain(showcase, False, "robust", None)
+    assert any("off 1 mirror plane" in x for x in lines if x.startswith("direction grids"))
     tutorial = tracer.explain(plan, False, "tutorial", None)
     assert any("direction grids: none, the tutorial" in x for x in tutorial)
     assert not tracer.make_plan(tracer.load_scene(SCENES / "plane-floor.toml")).direction_grids

@@ -78,9 +78,13 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidate
         // Camera rays start at the camera: its grid lists what they can meet.
         Candidates only;
         const Candidates *listed = nullptr;
+        // Reflections of it off a mirror plane pass by the camera's image: that
+        // plane's mirror grid lists what they can meet (mirror_grid.h).
         if (depth == 0)
             listed = camera_cell ? camera_cell
                                  : (scene.camera_grid.candidates(ray.d, only) ? &only : nullptr);
+        else if (depth == 1 && rec.first.kind == kPlane && !scene.mirror_grids.empty())
+            listed = scene.mirror_grids[rec.first.index].candidates(ray, only) ? &only : nullptr;
         if (!scene.intersect(ray, range, t, hit, skip, listed)) {
             rec.radiance += throughput * scene.settings.background;
             if (signature) rec.signature = mix64(rec.signature ^ 0x5bd1e995u);  // the miss

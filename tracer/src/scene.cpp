@@ -149,6 +149,7 @@ TRACER_INLINE_LTO bool Scene::occluded(const Ray &ray, const Interval &range, Pr
 void Scene::build_direction_grids() {
     camera_grid = {};
     light_grids.clear();
+    mirror_grids.clear();
     if (!settings.direction_grids || numerics.tutorial_intersect || settings.virtual_dispatch)
         return;
     const size_t cullable = spheres.size() + finite_cylinders.size() + infinite_cylinders.size();
@@ -162,6 +163,15 @@ void Scene::build_direction_grids() {
     for (const PointLight &light : lights)
         light_grids.emplace_back(light.position, sphere_bounds, cylinder_bounds, infinite_cylinders,
                                  tri, true);
+    int mirrors = 0;
+    for (size_t i = 0; i < planes.size() && mirrors < kMaxMirrorGrids && settings.max_depth > 1;
+         ++i) {
+        if (!(materials[info[kPlane][i].material].k > 0.0)) continue;
+        if (mirror_grids.empty()) mirror_grids.resize(planes.size());
+        mirror_grids[i] = MirrorGrid(planes[i], camera.position, sphere_bounds, cylinder_bounds,
+                                     infinite_cylinders, tri);
+        ++mirrors;
+    }
 }
 
 bool Scene::triangles_behind(PrimRef from, Vec3 n) const {

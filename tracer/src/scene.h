@@ -14,6 +14,7 @@
 #include "cylinder.h"
 #include "direction_grid.h"
 #include "faults.h"
+#include "mirror_grid.h"
 #include "plane.h"
 #include "sphere.h"
 #include "triangle.h"
@@ -130,6 +131,11 @@ struct Scene {
     // towards each light (empty grids otherwise: every lookup then fails).
     DirectionGrid camera_grid;
     std::vector<DirectionGrid> light_grids;
+    // With them, per plane, the grid of its reflections of camera rays, for the
+    // first kMaxMirrorGrids reflective planes (an empty one for any other plane;
+    // an empty vector where there are none).
+    static constexpr int kMaxMirrorGrids = 8;  // tracer/plan.py reads the same bound
+    std::vector<MirrorGrid> mirror_grids;
 
     // Builds the grids where settings.direction_grids asks for them and the robust
     // tests run (the tutorial's float tests can hit outside a bound's slack).
