@@ -66,7 +66,13 @@ class DirectionGrid {
     // the ray's direction negated); false where the grid cannot vouch for the
     // ray: an empty grid, a zero or non-finite direction, a ray too long for the
     // cull margin.
-    bool candidates(Vec3 d, Candidates &out) const { return candidates_of_cone(&d, 1, out); }
+    // Inlined into the integrator: it runs for every camera and shadow ray, and
+    // called it passed its result through memory.
+    TRACER_INLINE bool candidates(Vec3 d, Candidates &out) const {
+        const GridCell *c = cell_of(d);
+        if (c) fill(*c, out);
+        return c;
+    }
 
     // The candidates for every ray whose direction lies in the convex cone of the
     // `count` directions `corners`: their common cell's, where all fall in one.
@@ -78,16 +84,20 @@ class DirectionGrid {
         for (int i = 1; c && i < count; ++i)
             if (cell_of(corners[i]) != c) return false;
         if (!c) return false;
-        const int32_t *ids = ids_.data() + c->first, *cylinders = ids + c->spheres;
-        out = {ids,         cylinders,   cylinders + c->cylinders, c->spheres, c->cylinders,
-               c->infinite, c->triangles};
+        fill(*c, out);
         return true;
     }
 
   private:
+    TRACER_INLINE void fill(const GridCell &c, Candidates &out) const {
+        const int32_t *ids = ids_.data() + c.first, *cylinders = ids + c.spheres;
+        out = {ids,        cylinders,  cylinders + c.cylinders, c.spheres, c.cylinders,
+               c.infinite, c.triangles};
+    }
+
     // Face 2a + (d_a < 0) for the dominant axis a; on it u runs along axis a + 1
     // and v along a + 2 (mod 3), as cell_half_spaces (direction_grid.cpp) has them.
-    const GridCell *cell_of(Vec3 d) const {
+    TRACER_INLINE const GridCell *cell_of(Vec3 d) const {
         const double ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
         double m, du, dv;
         int face;
@@ -99,8 +109,10 @@ class DirectionGrid {
             m = az, du = d.x, dv = d.y, face = 4 + (d.z < 0.0);
         if (!(m > 0.0 && m <= max_span_)) return nullptr;
         const double scale = 0.5 * kCells / m;
+        // |du|, |dv| <= m, so u and v lie in [0, kCells] up to an ulp (the clamp
+        // below takes kCells to the last cell); only NaN fails this.
         const double u = du * scale + 0.5 * kCells, v = dv * scale + 0.5 * kCells;
-        if (!(u >= 0.0 && u <= kCells && v >= 0.0 && v <= kCells)) return nullptr;  // NaN
+        if (!(u >= 0.0 && v >= 0.0)) return nullptr;
         const int iu = std::min(int(u), kCells - 1), iv = std::min(int(v), kCells - 1);
         return &cells_[(face * kCells + iv) * kCells + iu];
     }
