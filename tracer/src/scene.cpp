@@ -28,6 +28,12 @@ struct Listed {
     int operator[](int k) const { return ids[k]; }
 };
 
+// Whether a kind loop over `Ids` must test for the skipped primitive: a grid
+// cell's list never holds it, since grids exist only where no ray skips the
+// primitive it leaves (Scene::build_direction_grids).
+template <typename Ids>
+constexpr bool kMaySkip = !std::is_same_v<Ids, Listed>;
+
 // The nearest hit among one kind's primitives `which`, shrinking `range.hi` to
 // it. The array's data is read once: the writes through `hit_ref` could
 // otherwise alias it and reload it on every iteration.
@@ -36,13 +42,13 @@ bool nearest_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ra
                 Interval &range, PrimRef &hit_ref, Ids which = {}) {
     const Prim *p = prims.data();
     if constexpr (std::is_same_v<Ids, Every>) which.n = int(prims.size());
-    const int n = which.size(), skip_index = skip.index_in(kind);
+    const int n = which.size(), skip_index = kMaySkip<Ids> ? skip.index_in(kind) : -1;
     bool found = false;
     for (int k = 0; k < n; ++k) {
         const int i = which[k];
         double t;
         int part;
-        if (i != skip_index && hit_part<kTutorial>(p[i], ray, range, t, part))
+        if ((!kMaySkip<Ids> || i != skip_index) && hit_part<kTutorial>(p[i], ray, range, t, part))
             range.hi = t, hit_ref = {kind, i, part}, found = true;
     }
     return found;
@@ -54,11 +60,11 @@ bool any_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ray &r
             Ids which = {}) {
     const Prim *p = prims.data();
     if constexpr (std::is_same_v<Ids, Every>) which.n = int(prims.size());
-    const int n = which.size(), skip_index = skip.index_in(kind);
+    const int n = which.size(), skip_index = kMaySkip<Ids> ? skip.index_in(kind) : -1;
     for (int k = 0; k < n; ++k) {
         const int i = which[k];
         double t;
-        if (i != skip_index && hit<kTutorial>(p[i], ray, range, t)) return true;
+        if ((!kMaySkip<Ids> || i != skip_index) && hit<kTutorial>(p[i], ray, range, t)) return true;
     }
     return false;
 }
@@ -150,7 +156,10 @@ void Scene::build_direction_grids() {
     camera_grid = {};
     light_grids.clear();
     mirror_grids.clear();
-    if (!settings.direction_grids || numerics.tutorial_intersect || settings.virtual_dispatch)
+    // Nor where spawned rays skip the primitive they leave (Offset::kSkipSelf): the
+    // kind loops over a cell's list do not test for a skipped primitive.
+    if (!settings.direction_grids || numerics.tutorial_intersect || settings.virtual_dispatch ||
+        numerics.offset == Offset::kSkipSelf)
         return;
     const size_t cullable = spheres.size() + finite_cylinders.size() + infinite_cylinders.size();
     if (int(cullable) > DirectionGrid::kMaxPrimitives) return;

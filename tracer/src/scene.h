@@ -137,8 +137,9 @@ struct Scene {
     static constexpr int kMaxMirrorGrids = 8;  // tracer/plan.py reads the same bound
     std::vector<MirrorGrid> mirror_grids;
 
-    // Builds the grids where settings.direction_grids asks for them and the robust
-    // tests run (the tutorial's float tests can hit outside a bound's slack).
+    // Builds the grids where settings.direction_grids asks for them, the robust
+    // tests run (the tutorial's float tests can hit outside a bound's slack) and
+    // no spawned ray skips the primitive it leaves (cell lists never skip one).
     void build_direction_grids();
 
     PrimInfo info_of(PrimRef ref) const {
