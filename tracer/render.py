@@ -103,7 +103,7 @@ def render(
     dispatch : "kind" (default) or "virtual": intersection through virtual calls on
         one object per primitive, the same image, only to measure what it costs.
 
-    A KeyboardInterrupt stops the workers within one tile and is re-raised.
+    A KeyboardInterrupt stops the workers within one pixel and is re-raised.
 
     Examples
     --------

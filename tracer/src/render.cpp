@@ -15,8 +15,7 @@ RenderJob::RenderJob(Scene scene, int threads) : scene_(std::move(scene)) {
     if (scene_.settings.virtual_dispatch) scene_.shapes = make_shapes(scene_);
     int w = scene_.camera.width, h = scene_.camera.height;
     threads_ = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
-    tiles_x_ = (w + kTileSize - 1) / kTileSize;
-    tile_count_ = tiles_x_ * ((h + kTileSize - 1) / kTileSize);
+    strip_count_ = (h + kStripRows - 1) / kStripRows;
     n_ = int(std::lround(std::sqrt(double(scene_.settings.spp))));
     // A pilot only pays when the final pass takes more samples than it does.
     passes_ = scene_.settings.adaptive && n_ >= kAdaptiveMinStrata ? 2 : 1;
@@ -124,21 +123,19 @@ void RenderJob::run_pass(const PixelFn &pixel) {
     for (int i = 0; i < threads_; ++i)
         pool.emplace_back([&] {
             BlockerCache blockers;
-            for (int tile; !cancelled_ && (tile = next++) < tile_count_;) {
-                for_tile(tile, pixel, blockers);
-                ++tiles_done_;
+            for (int strip; !cancelled_ && (strip = next++) < strip_count_;) {
+                for_strip(strip, pixel, blockers);
+                ++strips_done_;
             }
         });
     for (auto &t : pool) t.join();
 }
 
-void RenderJob::for_tile(int tile, const PixelFn &pixel, BlockerCache &blockers) {
-    int x0 = (tile % tiles_x_) * kTileSize, y0 = (tile / tiles_x_) * kTileSize;
-    int x1 = std::min(x0 + kTileSize, scene_.camera.width);
-    int y1 = std::min(y0 + kTileSize, scene_.camera.height);
-    // Cancellation is polled per pixel: at the highest spp a tile takes seconds.
+void RenderJob::for_strip(int strip, const PixelFn &pixel, BlockerCache &blockers) {
+    const int y0 = strip * kStripRows, y1 = std::min(y0 + kStripRows, scene_.camera.height);
+    // Cancellation is polled per pixel: at the highest spp a strip takes seconds.
     for (int y = y0; y < y1; ++y)
-        for (int x = x0; x < x1; ++x) {
+        for (int x = 0; x < scene_.camera.width; ++x) {
             if (cancelled_.load(std::memory_order_relaxed)) return;
             pixel(x, y, blockers);
         }

@@ -1,6 +1,6 @@
-// Renders a scene on all cores, tile by tile, into an image and per-pixel masks.
+// Renders a scene on all cores, strip by strip, into an image and per-pixel masks.
 // Each pixel is a pure function of the scene, the seed and its coordinates, so
-// the output is bit-identical for any thread count or tile order.
+// the output is bit-identical for any thread count or strip order.
 //
 // Adaptive mode renders in two passes (Whitted's own adaptive supersampling,
 // 1980, with path signatures in place of colour differences).
@@ -66,7 +66,13 @@ enum PixelDecision : uint8_t {
 // it ends or for at most a timeout, so the caller can poll for progress and cancellation.
 class RenderJob {
   public:
-    static constexpr int kTileSize = 16;  // pixels; small enough to balance 2..64 cores
+    // Rows per unit of work: whole rows, so that workers on neighbouring strips
+    // share an output's cache line only where one strip ends and the next begins.
+    // 16 x 16 tiles side by side shared a line of every output in every row (of the
+    // byte-wide masks, four tiles did): at 1 spp, where a pixel's work is short,
+    // two threads ran 1.3-1.6 times faster than one instead of 1.8-1.9. A 480-row
+    // image is 240 strips, enough to balance 2..64 cores.
+    static constexpr int kStripRows = 2;
     // From this many strata per axis a pixel's camera rays share one grid lookup:
     // its four corners' (pixel_cell), which cost less than the samples' own lookups.
     static constexpr int kSharedCellMinStrata = 3;
@@ -106,7 +112,7 @@ class RenderJob {
     bool wait(double timeout_seconds);  // true once the render has finished or stopped
     void cancel() { cancelled_ = true; }
     bool cancelled() const { return cancelled_; }
-    double progress() const { return double(tiles_done_) / (tile_count_ * passes_); }
+    double progress() const { return double(strips_done_) / (strip_count_ * passes_); }
     // The finished render's outputs, moved out: a second call throws, as does a
     // call before wait() has returned true.
     RenderOutput take_output();
@@ -137,7 +143,7 @@ class RenderJob {
     // A pass calls `pixel` on every pixel, each worker with its own blocker cache.
     using PixelFn = std::function<void(int, int, BlockerCache &)>;
     void run_pass(const PixelFn &pixel);
-    void for_tile(int tile, const PixelFn &pixel, BlockerCache &blockers);
+    void for_strip(int strip, const PixelFn &pixel, BlockerCache &blockers);
     PixelSum trace_pixel(int x, int y, int strata, uint64_t stream, BlockerCache &blockers) const;
     Ray film_ray(double fx, double fy) const;
     PathRecord trace_point(double fx, double fy, BlockerCache &blockers,
@@ -154,7 +160,7 @@ class RenderJob {
 
     Scene scene_;
     int threads_;
-    int tiles_x_, tile_count_;
+    int strip_count_;
     int n_;  // strata per axis: spp = n * n
     int passes_;
     // Paths hash what they met (PathRecord::signature) only for adaptive sampling.
@@ -163,7 +169,7 @@ class RenderJob {
     std::vector<CornerSample> corners_;       // (W + 1) x (H + 1), row-major
     std::vector<uint64_t> centre_signature_;  // W x H
     std::thread driver_;
-    std::atomic<int> tiles_done_{0};
+    std::atomic<int> strips_done_{0};
     // Set by the driver as its last act, under `done_mutex_`, and signalled, so a
     // waiting caller wakes the moment the render ends rather than at its next poll.
     std::mutex done_mutex_;
