@@ -50,39 +50,79 @@ struct Across {
 Across across(Vec3 w, const InfiniteCylinder &c) { return {w[c.u()], w[c.v()]}; }
 double cross(Across a, Across b) { return a.p * b.q - a.q * b.p; }
 
-// Whether an infinite cylinder, its axis through w from the apex, reaches into a
-// pyramid with these edges. The cylinder is the same all along its axis, so it
-// meets the pyramid exactly where the pyramid's shadow across the axis, the 2D
-// cone of its projected edges, meets the cylinder's disc: where the disc's centre
-// lies in that cone or within the radius (with BoundingSphere's slack) of one of
-// its edge rays.
-bool reaches_across(const std::array<Vec3, 4> &edges, const InfiniteCylinder &b, Vec3 w) {
-    const Across c = across(w, b);
-    const double reach = b.radius + BoundingSphere::kSlack * (b.radius + std::hypot(c.p, c.q));
+// Whether hypot(x, y) <= r, as std::hypot decides it, calling it only where the
+// sum of squares is within 1e-12 of r^2 (hypot rounds within an ulp): the grid
+// build tested every cell edge of every cylinder, and hypot was a fifth of it.
+// (Squares far from under- and overflow only; else hypot decides alone.)
+bool within(double x, double y, double r) {
+    const double s = x * x + y * y, r2 = r * r;
+    if (r2 > 1e-280 && r2 < 1e280 && s < 1e280) {
+        if (s <= r2 * (1.0 - 1e-12)) return true;
+        if (s > r2 * (1.0 + 1e-12)) return false;
+    }
+    return std::hypot(x, y) <= r;
+}
+
+// An infinite cylinder as a grid's build tests it: its disc's centre across the
+// axis, from the apex, and its radius with BoundingSphere's slack.
+struct Disc {
+    Across c;
+    double reach;
+};
+Disc disc_of(const InfiniteCylinder &b, Vec3 apex) {
+    const Across c = across(b.center - apex, b);
+    return {c, b.radius + BoundingSphere::kSlack * (b.radius + std::hypot(c.p, c.q))};
+}
+
+// Whether an infinite cylinder (its disc `d`) reaches into a pyramid with these
+// edges. The cylinder is the same all along its axis, so it meets the pyramid
+// exactly where the pyramid's shadow across the axis, the 2D cone of its
+// projected edges, meets the cylinder's disc: where the disc's centre lies in
+// that cone or within its reach of one of its edge rays.
+bool reaches_across(const std::array<Vec3, 4> &edges, const InfiniteCylinder &b, const Disc &d) {
+    const Across c = d.c;
+    const double reach = d.reach;
     Across q[4];
     for (int k = 0; k < 4; ++k) q[k] = across(edges[k], b);
     // Step 1: the centre inside the cone of some pair of edges (in 2D any point of
-    // a cone lies in the cone of two of its generators).
+    // a cone lies in the cone of two of its generators): c left of q_i, right of
+    // q_j, with q_j left of q_i. (cross(c, q) is exactly -cross(q, c).)
+    double side[4];
+    for (int i = 0; i < 4; ++i) side[i] = cross(q[i], c);
     for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 4; ++j)
-            if (cross(q[i], q[j]) > 0.0 && cross(q[i], c) >= 0.0 && cross(c, q[j]) >= 0.0)
-                return true;
+            if (side[i] >= 0.0 && side[j] <= 0.0 && cross(q[i], q[j]) > 0.0) return true;
     // Step 2: else the nearest point of the cone is on an edge ray.
     for (const Across &e : q) {
         const double ee = e.p * e.p + e.q * e.q;
         const double t = ee > 0.0 ? std::max(0.0, (c.p * e.p + c.q * e.q) / ee) : 0.0;
-        if (std::hypot(c.p - t * e.p, c.q - t * e.q) <= reach) return true;
+        if (within(c.p - t * e.p, c.q - t * e.q, reach)) return true;
     }
     return false;
 }
 
-// Whether a bound, its centre at w from the apex, reaches into every half-space.
-// It is tested against each on its own (never a false miss, sometimes a false
-// hit at a pyramid's edge), with BoundingSphere's slack on its radius.
-bool reaches(const std::array<Vec3, 5> &half_spaces, Vec3 w, double radius) {
-    const double reach = radius + BoundingSphere::kSlack * (radius + length(w));
-    for (const Vec3 &n : half_spaces)
-        if (dot(n, w) < -reach * length(n)) return false;
+// A bound as a grid's build tests it: its centre from the apex, and its radius
+// with BoundingSphere's slack.
+struct Reach {
+    Vec3 w;
+    double reach;
+};
+Reach reach_of(const BoundingSphere &b, Vec3 apex) {
+    const Vec3 w = b.center - apex;
+    return {w, b.radius + BoundingSphere::kSlack * (b.radius + length(w))};
+}
+
+// A cell's half-spaces with their normals' lengths, computed once per cell.
+struct HalfSpaces {
+    std::array<Vec3, 5> n;
+    double length[5];
+};
+
+// Whether a bound reaches into every half-space. It is tested against each on its
+// own (never a false miss, sometimes a false hit at a pyramid's edge).
+bool reaches(const HalfSpaces &h, const Reach &b) {
+    for (int k = 0; k < 5; ++k)
+        if (dot(h.n[k], b.w) < -b.reach * h.length[k]) return false;
     return true;
 }
 
@@ -106,7 +146,18 @@ DirectionGrid::DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spher
             nearest = std::min(nearest, triangles->radius + length(triangles->center - apex));
         max_span_ = 0.5 * BoundingSphere::kSlack * nearest / kEndRounding;
     }
-    // Step 2: every cell's candidates, spheres, finite then infinite cylinders, each
+    // Step 2: what each primitive brings to every cell's test.
+    auto reaches_from_apex = [&](const std::vector<BoundingSphere> &bounds) {
+        std::vector<Reach> out;
+        for (const BoundingSphere &b : bounds) out.push_back(reach_of(b, apex));
+        return out;
+    };
+    const std::vector<Reach> sphere_reach = reaches_from_apex(spheres),
+                             cylinder_reach = reaches_from_apex(cylinders);
+    std::vector<Disc> discs;
+    for (const InfiniteCylinder &c : infinite) discs.push_back(disc_of(c, apex));
+    const Reach triangle_reach = triangles ? reach_of(*triangles, apex) : Reach{};
+    // Step 3: every cell's candidates, spheres, finite then infinite cylinders, each
     // in index order (the order the full loops test them in, so ties resolve as
     // they do there).
     cells_.resize(6 * kCells * kCells);
@@ -114,23 +165,21 @@ DirectionGrid::DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spher
         for (int iv = 0; iv < kCells; ++iv)
             for (int iu = 0; iu < kCells; ++iu) {
                 const CellFrame frame = cell_frame(face, iu, iv);
-                const auto half_spaces = cell_half_spaces(frame);
+                HalfSpaces h{cell_half_spaces(frame), {}};
+                for (int k = 0; k < 5; ++k) h.length[k] = length(h.n[k]);
                 const auto edges = cell_edges(frame);
-                auto meets = [&](const BoundingSphere &b) {
-                    return reaches(half_spaces, b.center - apex, b.radius);
-                };
-                auto list = [&](const std::vector<BoundingSphere> &bounds, uint16_t &count) {
+                auto list = [&](const std::vector<Reach> &bounds, uint16_t &count) {
                     for (int i = 0; i < int(bounds.size()); ++i)
-                        if (meets(bounds[i])) ids_.push_back(i), ++count;
+                        if (reaches(h, bounds[i])) ids_.push_back(i), ++count;
                 };
                 GridCell &cell = cells_[(face * kCells + iv) * kCells + iu];
                 cell.first = uint32_t(ids_.size());
-                list(spheres, cell.spheres);
-                list(cylinders, cell.cylinders);
+                list(sphere_reach, cell.spheres);
+                list(cylinder_reach, cell.cylinders);
                 for (int i = 0; i < int(infinite.size()); ++i)
-                    if (reaches_across(edges, infinite[i], infinite[i].center - apex))
+                    if (reaches_across(edges, infinite[i], discs[i]))
                         ids_.push_back(i), ++cell.infinite;
-                cell.triangles = triangles && meets(*triangles);
+                cell.triangles = triangles && reaches(h, triangle_reach);
             }
 }
 
