@@ -67,7 +67,8 @@ bool render(const Scene &s, int threads, std::vector<float> &image) {
     job.start();
     while (!job.wait(0.01)) {
     }
-    image = job.take_output().image;
+    const RenderOutput out = job.take_output();
+    image.assign(out.image.data(), out.image.data() + out.image.size());
     for (float x : image)
         if (!std::isfinite(x)) return false;
     return true;

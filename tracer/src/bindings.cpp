@@ -109,12 +109,18 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
     return s;
 }
 
-// A numpy array that takes over the vector's buffer (no copy): the capsule owns it.
+// A numpy array that takes over the buffer (no copy): the capsule owns it.
 template <typename T>
 nb::ndarray<nb::numpy, T> to_numpy(std::vector<T> &&v, std::initializer_list<size_t> shape) {
     auto *owned = new std::vector<T>(std::move(v));
     nb::capsule owner(owned, [](void *p) noexcept { delete static_cast<std::vector<T> *>(p); });
     return nb::ndarray<nb::numpy, T>(owned->data(), shape, owner);
+}
+template <typename T>
+nb::ndarray<nb::numpy, T> to_numpy(ZeroBuffer<T> &&v, std::initializer_list<size_t> shape) {
+    T *owned = v.release();
+    nb::capsule owner(owned, [](void *p) noexcept { std::free(p); });
+    return nb::ndarray<nb::numpy, T>(owned, shape, owner);
 }
 
 // Answers a batch of rays: nearest t (inf on a miss), object (-1), kind (-1), normal.

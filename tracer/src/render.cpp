@@ -20,14 +20,10 @@ RenderJob::RenderJob(Scene scene, int threads) : scene_(std::move(scene)) {
     // A pilot only pays when the final pass takes more samples than it does.
     passes_ = scene_.settings.adaptive && n_ >= kAdaptiveMinStrata ? 2 : 1;
     size_t pixels = size_t(w) * h;
-    out_.image.assign(pixels * 3, 0.0f);
-    out_.object.assign(pixels, -1);
-    out_.kinds.assign(pixels, 0);
-    out_.shadowed.assign(pixels, 0);
-    out_.reflected.assign(pixels, 0);
-    out_.samples.assign(pixels, 0);
-    out_.rays.assign(pixels, 0);
-    out_.decision.assign(pixels, kFull);
+    static_assert(kFull == 0, "a zero decision is a plain render's");
+    out_ = {ZeroBuffer<float>(pixels * 3), ZeroBuffer<int32_t>(pixels), ZeroBuffer<uint8_t>(pixels),
+            ZeroBuffer<uint32_t>(pixels),  ZeroBuffer<uint8_t>(pixels), ZeroBuffer<int32_t>(pixels),
+            ZeroBuffer<int64_t>(pixels),   ZeroBuffer<uint8_t>(pixels)};
 }
 
 RenderJob::~RenderJob() {
@@ -80,8 +76,8 @@ void RenderJob::drive() {
         return;
     }
     const size_t w = scene_.camera.width, h = scene_.camera.height;
-    corners_.assign((w + 1) * (h + 1), CornerSample{});
-    centre_signature_.assign(w * h, 0);
+    corners_ = ZeroBuffer<CornerSample>((w + 1) * (h + 1));
+    centre_signature_ = ZeroBuffer<uint64_t>(w * h);
     // Step 1: the pilot, every corner and every centre.
     run_pass([&](int x, int y, BlockerCache &b) { trace_pilot(x, y, b); });
     if (cancelled_) return;

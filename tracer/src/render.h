@@ -39,18 +39,20 @@
 
 #include "integrator.h"
 #include "scene.h"
+#include "zero_buffer.h"
 
 namespace tracer {
 
+// Zero until written; a finished render has written every pixel's image and object.
 struct RenderOutput {
-    std::vector<float> image;        // H x W x 3, linear RGB
-    std::vector<int32_t> object;     // H x W, object hit by the central sample, -1 on a miss
-    std::vector<uint8_t> kinds;      // H x W, bit per kind first hit by any sample
-    std::vector<uint32_t> shadowed;  // H x W, bit per light occluded at any sample's first hit
-    std::vector<uint8_t> reflected;  // H x W, 1 if any sample took a reflected ray
-    std::vector<int32_t> samples;    // H x W, samples traced for the pixel
-    std::vector<int64_t> rays;       // H x W, rays traced for the pixel
-    std::vector<uint8_t> decision;   // H x W, a PixelDecision
+    ZeroBuffer<float> image;        // H x W x 3, linear RGB
+    ZeroBuffer<int32_t> object;     // H x W, object hit by the central sample, -1 on a miss
+    ZeroBuffer<uint8_t> kinds;      // H x W, bit per kind first hit by any sample
+    ZeroBuffer<uint32_t> shadowed;  // H x W, bit per light occluded at any sample's first hit
+    ZeroBuffer<uint8_t> reflected;  // H x W, 1 if any sample took a reflected ray
+    ZeroBuffer<int32_t> samples;    // H x W, samples traced for the pixel
+    ZeroBuffer<int64_t> rays;       // H x W, rays traced for the pixel
+    ZeroBuffer<uint8_t> decision;   // H x W, a PixelDecision (kFull is 0)
 };
 
 // How the adaptive mode settled a pixel (kFull everywhere in a plain render).
@@ -166,8 +168,8 @@ class RenderJob {
     // Paths hash what they met (PathRecord::signature) only for adaptive sampling.
     bool signatures() const { return passes_ > 1; }
     RenderOutput out_;
-    std::vector<CornerSample> corners_;       // (W + 1) x (H + 1), row-major
-    std::vector<uint64_t> centre_signature_;  // W x H
+    ZeroBuffer<CornerSample> corners_;       // (W + 1) x (H + 1), row-major
+    ZeroBuffer<uint64_t> centre_signature_;  // W x H
     std::thread driver_;
     std::atomic<int> strips_done_{0};
     // Set by the driver as its last act, under `done_mutex_`, and signalled, so a
