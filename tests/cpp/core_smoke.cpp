@@ -302,8 +302,9 @@ int grid_violations() {
             axes.push_back({apex + in_plane * far + across[j] * (side * radius * (1.0 + gap)),
                             radius, edge.axis});
         }
-        const DirectionGrid from(apex, bounds, {}, axes, nullptr, false);
-        const DirectionGrid to(apex, bounds, {}, axes, nullptr, true);
+        const GridBounds all{bounds, {}, axes, {}};
+        const DirectionGrid from(apex, all, false);
+        const DirectionGrid to(apex, all, true);
         for (int j = 0; j < spheres; ++j) {
             const Sphere sphere = Sphere::at(bounds[j].center, bounds[j].radius);
             const InfiniteCylinder &cylinder = axes[j];
@@ -366,7 +367,7 @@ int mirror_violations(int &vouched) {
             if (!(height(c) > 1.5 * radius)) continue;
             spheres.push_back({c, radius}), edges.push_back(edge);
         }
-        const MirrorGrid grid(plane, camera, spheres, {}, {}, nullptr);
+        const MirrorGrid grid(plane, camera, GridBounds{spheres, {}, {}, {}});
         for (int j = 0; j < 32; ++j)
             for (int r = 0; r < 8; ++r) {
                 // Step 3: a line from the image along the edge, nudged to either

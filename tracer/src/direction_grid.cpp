@@ -128,35 +128,28 @@ bool reaches(const HalfSpaces &h, const Reach &b) {
 
 }  // namespace
 
-DirectionGrid::DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spheres,
-                             const std::vector<BoundingSphere> &cylinders,
-                             const std::vector<InfiniteCylinder> &infinite,
-                             const BoundingSphere *triangles, bool far_end) {
+DirectionGrid::DirectionGrid(Vec3 apex, const GridBounds &bounds, bool far_end) {
     // Step 1: for rays ending at the apex, the longest ray whose rounded end stays
     // within half the smallest cull margin of the apex; rays from it are exact.
     max_span_ = kInfinity;
     if (far_end) {
         double nearest = kInfinity;
-        for (const auto *set : {&spheres, &cylinders})
-            for (const BoundingSphere &b : *set)
-                nearest = std::min(nearest, b.radius + length(b.center - apex));
-        for (const InfiniteCylinder &c : infinite)
-            nearest = std::min(nearest, c.radius + length(c.across(apex)));
-        if (triangles)
-            nearest = std::min(nearest, triangles->radius + length(triangles->center - apex));
+        bounds.for_each_far_side(apex, [&](double d) { nearest = std::min(nearest, d); });
         max_span_ = 0.5 * BoundingSphere::kSlack * nearest / kEndRounding;
     }
     // Step 2: what each primitive brings to every cell's test.
-    auto reaches_from_apex = [&](const std::vector<BoundingSphere> &bounds) {
+    auto reaches_from_apex = [&](const std::vector<BoundingSphere> &set) {
         std::vector<Reach> out;
-        for (const BoundingSphere &b : bounds) out.push_back(reach_of(b, apex));
+        for (const BoundingSphere &b : set) out.push_back(reach_of(b, apex));
         return out;
     };
-    const std::vector<Reach> sphere_reach = reaches_from_apex(spheres),
-                             cylinder_reach = reaches_from_apex(cylinders);
+    const std::vector<Reach> sphere_reach = reaches_from_apex(bounds.spheres),
+                             cylinder_reach = reaches_from_apex(bounds.cylinders);
+    const std::vector<InfiniteCylinder> &infinite = bounds.infinite;
     std::vector<Disc> discs;
     for (const InfiniteCylinder &c : infinite) discs.push_back(disc_of(c, apex));
-    const Reach triangle_reach = triangles ? reach_of(*triangles, apex) : Reach{};
+    const bool triangles = bounds.triangles.has_value();
+    const Reach triangle_reach = triangles ? reach_of(*bounds.triangles, apex) : Reach{};
     // Step 3: every cell's candidates, spheres, finite then infinite cylinders, each
     // in index order (the order the full loops test them in, so ties resolve as
     // they do there).

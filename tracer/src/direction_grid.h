@@ -9,7 +9,9 @@
 // the cell, so the images do not change. Planes are never culled.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "cylinder.h"
@@ -31,6 +33,34 @@ struct Candidates {
     const int32_t *spheres, *cylinders, *infinite;
     int sphere_count, cylinder_count, infinite_count;
     bool triangles;
+};
+
+// The cullable bounds a grid lists: spheres, finite cylinders by their bounding
+// spheres, infinite cylinders, and the triangles' bounding sphere if any.
+struct GridBounds {
+    std::vector<BoundingSphere> spheres, cylinders;
+    std::vector<InfiniteCylinder> infinite;
+    std::optional<BoundingSphere> triangles;
+
+    // The same bounds, each radius grown by `reach`.
+    GridBounds widened(double reach) const {
+        GridBounds out = *this;
+        for (auto *set : {&out.spheres, &out.cylinders})
+            for (BoundingSphere &b : *set) b.radius += reach;
+        for (InfiniteCylinder &c : out.infinite) c.radius += reach;
+        if (out.triangles) out.triangles->radius += reach;
+        return out;
+    }
+
+    // Calls f with the distance from p to the far side of each bound (of an
+    // infinite cylinder, across its axis).
+    template <typename F>
+    void for_each_far_side(Vec3 p, F f) const {
+        for (const auto *set : {&spheres, &cylinders})
+            for (const BoundingSphere &b : *set) f(b.radius + length(b.center - p));
+        for (const InfiniteCylinder &c : infinite) f(c.radius + length(c.across(p)));
+        if (triangles) f(triangles->radius + length(triangles->center - p));
+    }
 };
 
 class DirectionGrid {
@@ -55,10 +85,7 @@ class DirectionGrid {
     // The grid around `apex`. With `far_end`, rays end at the apex instead of
     // starting there (shadow segments, d = apex - o rounded): a ray is then looked
     // up only while the rounding of its end stays under half the cull margin.
-    DirectionGrid(Vec3 apex, const std::vector<BoundingSphere> &spheres,
-                  const std::vector<BoundingSphere> &cylinders,
-                  const std::vector<InfiniteCylinder> &infinite, const BoundingSphere *triangles,
-                  bool far_end);
+    DirectionGrid(Vec3 apex, const GridBounds &bounds, bool far_end);
 
     bool empty() const { return cells_.empty(); }
 

@@ -32,9 +32,7 @@ class MirrorGrid {
 
     // The grid for reflections off `plane` of rays from `camera`, over the same
     // bounds a camera grid takes.
-    MirrorGrid(const Plane &plane, Vec3 camera, const std::vector<BoundingSphere> &spheres,
-               const std::vector<BoundingSphere> &cylinders,
-               const std::vector<InfiniteCylinder> &infinite, const BoundingSphere *triangles);
+    MirrorGrid(const Plane &plane, Vec3 camera, const GridBounds &bounds);
 
     // The candidates of `ray`, where it passes close enough to the image; false
     // where the grid cannot vouch for it.

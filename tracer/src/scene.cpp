@@ -163,22 +163,19 @@ void Scene::build_direction_grids() {
         return;
     const size_t cullable = spheres.size() + finite_cylinders.size() + infinite_cylinders.size();
     if (int(cullable) > DirectionGrid::kMaxPrimitives) return;
-    std::vector<BoundingSphere> sphere_bounds, cylinder_bounds;
-    for (const Sphere &p : spheres) sphere_bounds.push_back({p.center, p.radius});
-    for (const FiniteCylinder &c : finite_cylinders) cylinder_bounds.push_back(c.bound);
-    const BoundingSphere *tri = triangles.size() == 0 ? nullptr : &bvh.bound();
-    camera_grid = DirectionGrid(camera.position, sphere_bounds, cylinder_bounds, infinite_cylinders,
-                                tri, false);
-    for (const PointLight &light : lights)
-        light_grids.emplace_back(light.position, sphere_bounds, cylinder_bounds, infinite_cylinders,
-                                 tri, true);
+    GridBounds bounds;
+    for (const Sphere &p : spheres) bounds.spheres.push_back({p.center, p.radius});
+    for (const FiniteCylinder &c : finite_cylinders) bounds.cylinders.push_back(c.bound);
+    bounds.infinite = infinite_cylinders;
+    if (triangles.size() > 0) bounds.triangles = bvh.bound();
+    camera_grid = DirectionGrid(camera.position, bounds, false);
+    for (const PointLight &light : lights) light_grids.emplace_back(light.position, bounds, true);
     int mirrors = 0;
     for (size_t i = 0; i < planes.size() && mirrors < kMaxMirrorGrids && settings.max_depth > 1;
          ++i) {
         if (!(materials[info[kPlane][i].material].k > 0.0)) continue;
         if (mirror_grids.empty()) mirror_grids.resize(planes.size());
-        mirror_grids[i] = MirrorGrid(planes[i], camera.position, sphere_bounds, cylinder_bounds,
-                                     infinite_cylinders, tri);
+        mirror_grids[i] = MirrorGrid(planes[i], camera.position, bounds);
         ++mirrors;
     }
 }
