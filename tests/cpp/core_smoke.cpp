@@ -275,8 +275,8 @@ int grid_violations() {
     auto misses = [&](const Candidates &c, int j, const Sphere &s, const InfiniteCylinder &cyl,
                       const Ray &ray, Interval range) {
         double t;
-        return int(!lists(c.spheres, c.sphere_count, j) && s.intersect(ray, range, t)) +
-               int(!lists(c.infinite, c.infinite_count, j) && cyl.intersect(ray, range, t));
+        return int(!lists(c.spheres(), c.sphere_count(), j) && s.intersect(ray, range, t)) +
+               int(!lists(c.infinite(), c.infinite_count(), j) && cyl.intersect(ray, range, t));
     };
     const int n = DirectionGrid::kCells, spheres = DirectionGrid::kMaxPrimitives;
     int bad = 0;
@@ -391,8 +391,8 @@ int mirror_violations(int &vouched) {
                 if (!grid.candidates(ray, only)) continue;
                 vouched += !moved;
                 double t;
-                const bool listed = std::find(only.spheres, only.spheres + only.sphere_count, j) !=
-                                    only.spheres + only.sphere_count;
+                const int32_t *ids = only.spheres(), *end = ids + only.sphere_count();
+                const bool listed = std::find(ids, end, j) != end;
                 if (!listed && Sphere::at(spheres[j].center, spheres[j].radius)
                                    .intersect(ray, {0.0, kInfinity}, t))
                     ++bad;

@@ -27,12 +27,21 @@ struct GridCell {
     bool triangles = false;
 };
 
-// What a query tests of the cullable primitives: the listed spheres, finite and
-// infinite cylinders, and the triangles only if `triangles`.
+// What a query tests of the cullable primitives: a grid cell's, whose ids start
+// at `ids` (the cell's first). Two pointers, written by every camera, shadow and
+// mirror lookup: the lists' own pointers and counts, copied out, were seven
+// stores per lookup that the query then loaded back.
 struct Candidates {
-    const int32_t *spheres, *cylinders, *infinite;
-    int sphere_count, cylinder_count, infinite_count;
-    bool triangles;
+    const int32_t *ids;
+    const GridCell *cell;
+
+    const int32_t *spheres() const { return ids; }
+    const int32_t *cylinders() const { return ids + cell->spheres; }
+    const int32_t *infinite() const { return cylinders() + cell->cylinders; }
+    int sphere_count() const { return cell->spheres; }
+    int cylinder_count() const { return cell->cylinders; }
+    int infinite_count() const { return cell->infinite; }
+    bool triangles() const { return cell->triangles; }
 };
 
 // The cullable bounds a grid lists: spheres, finite cylinders by their bounding
@@ -117,9 +126,7 @@ class DirectionGrid {
 
   private:
     TRACER_INLINE void fill(const GridCell &c, Candidates &out) const {
-        const int32_t *ids = ids_.data() + c.first, *cylinders = ids + c.spheres;
-        out = {ids,        cylinders,  cylinders + c.cylinders, c.spheres, c.cylinders,
-               c.infinite, c.triangles};
+        out = {ids_.data() + c.first, &c};
     }
 
     // Face 2a + (d_a < 0) for the dominant axis a; on it u runs along axis a + 1

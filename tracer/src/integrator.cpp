@@ -1,6 +1,7 @@
 #include "integrator.h"
 
 #include <cmath>
+#include <new>
 
 #include "sampler.h"
 #include "spawn.h"
@@ -68,7 +69,12 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidate
     const Ray *bounce = &camera_ray;
     Interval range{0.0, kInfinity};
     PrimRef skip;
-    Spawned next;
+    // The reflected ray, written only when one is spawned: a Spawned's members
+    // zero themselves, ten stores per sample that most paths never read.
+    union NextRay {
+        Spawned spawned;
+        NextRay() {}
+    } next;
     for (int depth = 0;; ++depth) {
         // Step 1: nearest hit; a miss returns the background (after a reflection too).
         double t;
@@ -123,8 +129,8 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidate
         Vec3 d = normalize(ray.d);
         Vec3 r = scene.faults.unmirrored_reflection ? d : d - n * (2.0 * dot(d, n));
         throughput = throughput * m.mirror_color * m.k;
-        next = spawn_towards(scene, hit, p, n, r);
-        bounce = &next.ray, range = next.range, skip = next.skip;
+        const Spawned &spawned = *new (&next.spawned) Spawned(spawn_towards(scene, hit, p, n, r));
+        bounce = &spawned.ray, range = spawned.range, skip = spawned.skip;
         rec.reflected = true;
     }
 }

@@ -78,10 +78,10 @@ struct Bounded {
 
 Bounded<Every> every() { return {{0}, {0}, {0}, true}; }
 Bounded<Listed> listed(const Candidates &c) {
-    return {{c.spheres, c.sphere_count},
-            {c.cylinders, c.cylinder_count},
-            {c.infinite, c.infinite_count},
-            c.triangles};
+    return {{c.spheres(), c.sphere_count()},
+            {c.cylinders(), c.cylinder_count()},
+            {c.infinite(), c.infinite_count()},
+            c.triangles()};
 }
 
 // Nearest hit among the analytic primitives and the triangles, kind by kind.
