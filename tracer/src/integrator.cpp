@@ -10,63 +10,53 @@ namespace tracer {
 
 namespace {
 
-// Direct light at a front-side hit p with shading normal n, from every light whose
-// open segment to p is unoccluded. Sets bit i of `shadowed` for an occluded light i.
-Vec3 direct_light(const Scene &scene, PrimRef hit, Vec3 p, Vec3 n, const Material &m,
-                  uint32_t &shadowed, uint32_t &rays, BlockerCache *blockers) {
-    Vec3 sum;
+// Direct light from light i at a front-side hit p with shading normal n, added to
+// `sum` unless the light faces away from p or its open segment to p is occluded
+// (then bit i of `blocked` is set). r^2 is bounded below by floor^2 (light_floor).
+TRACER_INLINE void light_term(const Scene &scene, int i, PrimRef hit, Vec3 p, Vec3 n, double floor,
+                              Vec3 &sum, uint32_t &blocked, uint32_t &traced,
+                              BlockerCache *blockers) {
     const Faults &f = scene.faults;
-    // The arrays are read once: the compiler cannot tell that the stores below
-    // leave them alone, and took their sizes afresh on every light.
-    const PointLight *lights = scene.lights.data();
-    const int count = int(scene.lights.size());
-    const DirectionGrid *grids = scene.light_grids.empty() ? nullptr : scene.light_grids.data();
-    // A light closer to the surface than a spawned ray's offset sits on it: its
-    // distance is floored there, so 1 / r^2 stays finite (a light at the hit point
-    // would otherwise give infinite radiance).
-    const double floor = kRelativeOffset * std::max(1.0, max_abs_component(p));
-    uint32_t blocked = 0, traced = 0;
-    for (int i = 0; i < count; ++i) {
-        const PointLight &light = lights[i];
-        Vec3 to_light = light.position - p;
-        double r2 = std::max(dot(to_light, to_light), floor * floor);
-        double cos_theta = dot(n, to_light) / std::sqrt(r2);
-        if (!(cos_theta > 0.0)) continue;  // facing away: no light, no shadow ray
-        // Step 1: the shadow segment from just off the surface to just before the
-        // light, unless the scene holds nothing that could block it.
-        if (scene.settings.shadow_rays) {
-            Spawned shadow = spawn_segment(scene, hit, p, n, light.position);
-            ++traced;
-            // Every segment ends at the light: its grid lists what can lie on it.
-            Candidates only;
-            const bool listed = grids && grids[i].candidates(-shadow.ray.d, only);
-            if (scene.occluded(shadow.ray, shadow.range, shadow.skip, shadow.clear_of_triangles,
-                               listed ? &only : nullptr,
-                               blockers ? &blockers->triangle[i] : nullptr)) {
-                blocked |= 1u << i;
-                continue;
-            }
+    const PointLight &light = scene.lights[i];
+    Vec3 to_light = light.position - p;
+    double r2 = std::max(dot(to_light, to_light), floor * floor);
+    double cos_theta = dot(n, to_light) / std::sqrt(r2);
+    if (!(cos_theta > 0.0)) return;  // facing away: no light, no shadow ray
+    // Step 1: the shadow segment from just off the surface to just before the
+    // light, unless the scene holds nothing that could block it.
+    if (scene.settings.shadow_rays) {
+        Spawned shadow = spawn_segment(scene, hit, p, n, light.position);
+        ++traced;
+        // Every segment ends at the light: its grid lists what can lie on it.
+        Candidates only;
+        const bool listed =
+            !scene.light_grids.empty() && scene.light_grids[i].candidates(-shadow.ray.d, only);
+        if (scene.occluded(shadow.ray, shadow.range, shadow.skip, shadow.clear_of_triangles,
+                           listed ? &only : nullptr, blockers ? &blockers->triangle[i] : nullptr)) {
+            blocked |= 1u << i;
+            return;
         }
-        // Step 2: Lambert's cosine, with the radiometric 1 / (pi r^2) unless falloff = none.
-        double falloff = 1.0;
-        if (scene.settings.inverse_square)
-            falloff = f.no_inverse_square ? 1.0 / M_PI : 1.0 / (M_PI * r2);
-        sum += light.intensity * (cos_theta * falloff * f.light_scale);
     }
-    shadowed |= blocked, rays += traced;
-    return sum * m.color * (1.0 - m.k);
+    // Step 2: Lambert's cosine, with the radiometric 1 / (pi r^2) unless falloff = none.
+    double falloff = 1.0;
+    if (scene.settings.inverse_square)
+        falloff = f.no_inverse_square ? 1.0 / M_PI : 1.0 / (M_PI * r2);
+    sum += light.intensity * (cos_theta * falloff * f.light_scale);
 }
 
-}  // namespace
+// A light closer to the surface than a spawned ray's offset sits on it: its
+// distance is floored there, so 1 / r^2 stays finite (a light at the hit point
+// would otherwise give infinite radiance).
+double light_floor(Vec3 p) { return kRelativeOffset * std::max(1.0, max_abs_component(p)); }
 
-PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidates *camera_cell,
-                      bool signature, BlockerCache *blockers) {
+// One path between the steps of trace_paths.
+struct Lane {
     PathRecord rec;
     Vec3 throughput{1, 1, 1};
     // The ray of each bounce: the camera's, read where the caller built it (a copy
     // here was read back in wider pieces than it was written: a failed store
     // forward per sample), then each reflected one.
-    const Ray *bounce = &camera_ray;
+    const Ray *bounce = nullptr;
     Interval range{0.0, kInfinity};
     PrimRef skip;
     // The reflected ray, written only when one is spawned: a Spawned's members
@@ -75,64 +65,143 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidate
         Spawned spawned;
         NextRay() {}
     } next;
+    bool live = true;
+    // This bounce's hit and shading frame.
+    PrimRef hit;
+    const Material *material = nullptr;
+    Vec3 p, n;
+    bool lit = false;  // direct light is gathered here
+    Vec3 light;        // its sum over the lights
+    uint32_t blocked = 0;
+};
+
+// The paths of N camera rays, bounce by bounce and, within a bounce, step by step
+// for every path before the next step: the paths are independent, so the core's
+// out-of-order window overlaps one path's chains of square roots and divisions
+// with another's work (one path at a time leaves them exposed). Each path does
+// exactly the arithmetic it did alone, so the records do not depend on N.
+// Paths traced together. Measured on showcase-640 at 16 spp, one thread, best of
+// three, cycling through the builds: 1 lane 610 ms, 2 lanes 562, 4 lanes 545, 8
+// lanes 568 (more lanes hold more state than the registers and the window take).
+constexpr int kLanes = 4;
+
+template <int N>
+void trace_lanes(const Scene &scene, const Ray *camera_rays, const Candidates *camera_cell,
+                 bool signature, BlockerCache *blockers, PathRecord *out) {
+    Lane lanes[N];
+    for (int l = 0; l < N; ++l) lanes[l].bounce = &camera_rays[l];
     for (int depth = 0;; ++depth) {
-        // Step 1: nearest hit; a miss returns the background (after a reflection too).
-        double t;
-        PrimRef hit;
-        const Ray &ray = *bounce;
-        ++rec.rays;
-        // Camera rays start at the camera: its grid lists what they can meet.
-        Candidates only;
-        const Candidates *listed = nullptr;
-        // Reflections of it off a mirror plane pass by the camera's image: that
-        // plane's mirror grid lists what they can meet (mirror_grid.h).
-        if (depth == 0)
-            listed = camera_cell ? camera_cell
-                                 : (scene.camera_grid.candidates(ray.d, only) ? &only : nullptr);
-        else if (depth == 1 && rec.first.kind == kPlane && !scene.mirror_grids.empty())
-            listed = scene.mirror_grids[rec.first.index].candidates(ray, only) ? &only : nullptr;
-        if (!scene.intersect(ray, range, t, hit, skip, listed)) {
-            rec.radiance += throughput * scene.settings.background;
-            if (signature) rec.signature = mix64(rec.signature ^ 0x5bd1e995u);  // the miss
-            return rec;
+        bool any = false;
+        // Step 1: nearest hits; a miss ends its path with the background (after a
+        // reflection too).
+        for (Lane &lane : lanes) {
+            if (!lane.live) continue;
+            PathRecord &rec = lane.rec;
+            const Ray &ray = *lane.bounce;
+            ++rec.rays;
+            // Camera rays start at the camera: its grid lists what they can meet.
+            Candidates only;
+            const Candidates *listed = nullptr;
+            // Reflections of it off a mirror plane pass by the camera's image: that
+            // plane's mirror grid lists what they can meet (mirror_grid.h).
+            if (depth == 0)
+                listed = camera_cell
+                             ? camera_cell
+                             : (scene.camera_grid.candidates(ray.d, only) ? &only : nullptr);
+            else if (depth == 1 && rec.first.kind == kPlane && !scene.mirror_grids.empty())
+                listed =
+                    scene.mirror_grids[rec.first.index].candidates(ray, only) ? &only : nullptr;
+            double t;
+            PrimRef hit;
+            if (!scene.intersect(ray, lane.range, t, hit, lane.skip, listed)) {
+                rec.radiance += lane.throughput * scene.settings.background;
+                if (signature) rec.signature = mix64(rec.signature ^ 0x5bd1e995u);  // the miss
+                lane.live = false;
+                continue;
+            }
+            // Step 2: shading frame. One-sided back faces are black and reflect
+            // nothing; two-sided ones face the viewer (so max(0, n.l) holds on both sides).
+            const PrimInfo &info = scene.info_of(hit);
+            if (depth == 0) rec.first = hit, rec.first_object = info.object;
+            const Material &m = scene.materials[info.material];
+            Vec3 p = hit_point(scene, hit, ray, t);
+            Vec3 n = scene.normal(hit, p);
+            bool back = dot(n, ray.d) > 0.0;
+            if (signature) {
+                uint64_t event = uint64_t(hit.kind) | uint64_t(hit.part) << 4 |
+                                 uint64_t(back) << 6 | uint64_t(uint32_t(hit.index)) << 8;
+                rec.signature = mix64(rec.signature ^ event);
+            }
+            if (back) {
+                if (!m.two_sided) {
+                    lane.live = false;
+                    continue;
+                }
+                n = -n;
+            }
+            lane.hit = hit, lane.material = &m, lane.p = p, lane.n = n;
+            // On a surface that shows no direct light (black, or a perfect mirror)
+            // its shadows are invisible: past the first hit, where no mask records
+            // them, they are not traced (the term they would add is exactly zero).
+            lane.lit = m.shows_direct_light() || depth == 0;
+            lane.light = Vec3{}, lane.blocked = 0;
+            any = true;
         }
-        const PrimInfo &info = scene.info_of(hit);
-        if (depth == 0) rec.first = hit, rec.first_object = info.object;
-        const Material &m = scene.materials[info.material];
-        // Step 2: shading frame. One-sided back faces are black and reflect nothing;
-        // two-sided ones face the viewer (so max(0, n.l) holds on both sides).
-        Vec3 p = hit_point(scene, hit, ray, t);
-        Vec3 n = scene.normal(hit, p);
-        bool back = dot(n, ray.d) > 0.0;
-        if (signature) {
-            uint64_t event = uint64_t(hit.kind) | uint64_t(hit.part) << 4 | uint64_t(back) << 6 |
-                             uint64_t(uint32_t(hit.index)) << 8;
-            rec.signature = mix64(rec.signature ^ event);
+        if (!any) break;
+        // Step 3: direct light from every point light, light by light for every path.
+        const int lights = int(scene.lights.size());
+        for (int i = 0; i < lights; ++i)
+            for (Lane &lane : lanes)
+                if (lane.live && lane.lit)
+                    light_term(scene, i, lane.hit, lane.p, lane.n, light_floor(lane.p), lane.light,
+                               lane.blocked, lane.rec.rays, blockers);
+        // Step 4: the light's term, its shadows in the signature and the mask, and
+        // one mirror ray unless the path has hit max_depth surfaces.
+        for (Lane &lane : lanes) {
+            if (!lane.live) continue;
+            PathRecord &rec = lane.rec;
+            const Material &m = *lane.material;
+            const bool shows = m.shows_direct_light();
+            const uint32_t shadowed = lane.lit ? lane.blocked : 0;
+            if (lane.lit) rec.radiance += lane.throughput * (lane.light * m.color * (1.0 - m.k));
+            if (shows && signature) rec.signature = mix64(rec.signature ^ shadowed);
+            if (depth == 0) rec.shadowed = shadowed;
+            if (!(m.k > 0.0) || depth + 1 >= scene.settings.max_depth) {
+                lane.live = false;
+                continue;
+            }
+            const Ray &ray = *lane.bounce;
+            Vec3 d = normalize(ray.d);
+            Vec3 r = scene.faults.unmirrored_reflection ? d : d - lane.n * (2.0 * dot(d, lane.n));
+            lane.throughput = lane.throughput * m.mirror_color * m.k;
+            const Spawned &spawned = *new (&lane.next.spawned)
+                                         Spawned(spawn_towards(scene, lane.hit, lane.p, lane.n, r));
+            lane.bounce = &spawned.ray, lane.range = spawned.range, lane.skip = spawned.skip;
+            rec.reflected = true;
         }
-        if (back) {
-            if (!m.two_sided) return rec;
-            n = -n;
-        }
-        // Step 3: direct light from every point light. On a surface that shows none
-        // (black, or a perfect mirror) its shadows are invisible: they stay out of
-        // the signature, and past the first hit, where no mask records them, they
-        // are not traced (the term they would add is exactly zero).
-        uint32_t shadowed = 0;
-        const bool shows = m.shows_direct_light();
-        if (shows || depth == 0)
-            rec.radiance +=
-                throughput * direct_light(scene, hit, p, n, m, shadowed, rec.rays, blockers);
-        if (shows && signature) rec.signature = mix64(rec.signature ^ shadowed);
-        if (depth == 0) rec.shadowed = shadowed;
-        // Step 4: one mirror ray, unless the path has hit max_depth surfaces.
-        if (!(m.k > 0.0) || depth + 1 >= scene.settings.max_depth) return rec;
-        Vec3 d = normalize(ray.d);
-        Vec3 r = scene.faults.unmirrored_reflection ? d : d - n * (2.0 * dot(d, n));
-        throughput = throughput * m.mirror_color * m.k;
-        const Spawned &spawned = *new (&next.spawned) Spawned(spawn_towards(scene, hit, p, n, r));
-        bounce = &spawned.ray, range = spawned.range, skip = spawned.skip;
-        rec.reflected = true;
     }
+    for (int l = 0; l < N; ++l) out[l] = lanes[l].rec;
+}
+
+}  // namespace
+
+PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidates *camera_cell,
+                      bool signature, BlockerCache *blockers) {
+    PathRecord rec;
+    trace_lanes<1>(scene, &camera_ray, camera_cell, signature, blockers, &rec);
+    return rec;
+}
+
+void trace_paths(const Scene &scene, const Ray *camera_rays, int count,
+                 const Candidates *camera_cell, bool signature, BlockerCache *blockers,
+                 PathRecord *out) {
+    int i = 0;
+    for (; i + kLanes <= count; i += kLanes)
+        trace_lanes<kLanes>(scene, camera_rays + i, camera_cell, signature, blockers, out + i);
+    for (; i + 2 <= count; i += 2)
+        trace_lanes<2>(scene, camera_rays + i, camera_cell, signature, blockers, out + i);
+    for (; i < count; ++i)
+        trace_lanes<1>(scene, camera_rays + i, camera_cell, signature, blockers, out + i);
 }
 
 }  // namespace tracer

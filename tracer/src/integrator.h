@@ -34,4 +34,10 @@ PathRecord trace_path(const Scene &scene, const Ray &camera_ray,
                       const Candidates *camera_cell = nullptr, bool signature = true,
                       BlockerCache *blockers = nullptr);
 
+// The paths of `count` camera rays, traced a few at a time together
+// (integrator.cpp says why): record i is what trace_path gives for ray i alone.
+void trace_paths(const Scene &scene, const Ray *camera_rays, int count,
+                 const Candidates *camera_cell, bool signature, BlockerCache *blockers,
+                 PathRecord *out);
+
 }  // namespace tracer

@@ -143,14 +143,18 @@ Ray RenderJob::film_ray(double fx, double fy) const {
     return scene_.camera.generate(fx + shift, fy);
 }
 
-PathRecord RenderJob::trace_point(double fx, double fy, BlockerCache &blockers,
-                                  const Candidates *cell) const {
+Ray RenderJob::camera_ray(double fx, double fy) const {
     Ray ray = film_ray(fx, fy);
     // The tutorial's single-precision tests run as the tutorial runs them, on unit
     // rays: their rounding, and so what the hard-case suite shows of them, depends
     // on the length.
     if (scene_.numerics.tutorial_intersect) ray.d = normalize(ray.d);
-    return trace_path(scene_, ray, cell, signatures(), &blockers);
+    return ray;
+}
+
+PathRecord RenderJob::trace_point(double fx, double fy, BlockerCache &blockers,
+                                  const Candidates *cell) const {
+    return trace_path(scene_, camera_ray(fx, fy), cell, signatures(), &blockers);
 }
 
 // The camera grid's list for every ray through pixel (x, y), where the rays
@@ -174,23 +178,34 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t st
     const double width = 1.0 / strata;
     Candidates cell;
     const bool shared = strata >= kSharedCellMinStrata && pixel_cell(x, y, cell);
-    for (int s = 0, sy = 0; sy < strata; ++sy)
-        for (int sx = 0; sx < strata; ++sx, ++s) {
-            double u, v;
-            jitter(key, stream + uint64_t(s), u, v);
-            PathRecord rec = trace_point(x + (sx + u) * width, y + (sy + v) * width, blockers,
-                                         shared ? &cell : nullptr);
-            sum.radiance += rec.radiance;
-            sum.rays += rec.rays;
-            if (rec.first.kind >= 0) sum.kinds |= uint8_t(1u << rec.first.kind);
-            if (s == central) sum.object = rec.first_object;
-            sum.shadowed |= rec.shadowed;
-            sum.reflected = sum.reflected || rec.reflected;
-            if (!signatures()) continue;  // the rest only adaptive sampling reads
-            if (s == 0) sum.signature = rec.signature;
-            sum.uniform = sum.uniform && rec.signature == sum.signature;
-            sum.lo = min(sum.lo, rec.radiance), sum.hi = max(sum.hi, rec.radiance);
+    // Samples are traced a batch at a time (trace_paths), their records summed in
+    // sample order.
+    const int count = strata * strata;
+    Ray rays[kBatch];
+    PathRecord recs[kBatch];
+    for (int s = 0; s < count; ++s) {
+        if (s % kBatch == 0) {
+            const int n = std::min(kBatch, count - s);
+            for (int k = 0; k < n; ++k) {
+                double u, v;
+                jitter(key, stream + uint64_t(s + k), u, v);
+                const int sx = (s + k) % strata, sy = (s + k) / strata;
+                rays[k] = camera_ray(x + (sx + u) * width, y + (sy + v) * width);
+            }
+            trace_paths(scene_, rays, n, shared ? &cell : nullptr, signatures(), &blockers, recs);
         }
+        const PathRecord &rec = recs[s % kBatch];
+        sum.radiance += rec.radiance;
+        sum.rays += rec.rays;
+        if (rec.first.kind >= 0) sum.kinds |= uint8_t(1u << rec.first.kind);
+        if (s == central) sum.object = rec.first_object;
+        sum.shadowed |= rec.shadowed;
+        sum.reflected = sum.reflected || rec.reflected;
+        if (!signatures()) continue;  // the rest only adaptive sampling reads
+        if (s == 0) sum.signature = rec.signature;
+        sum.uniform = sum.uniform && rec.signature == sum.signature;
+        sum.lo = min(sum.lo, rec.radiance), sum.hi = max(sum.hi, rec.radiance);
+    }
     return sum;
 }
 

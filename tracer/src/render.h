@@ -78,6 +78,8 @@ class RenderJob {
     // From this many strata per axis a pixel's camera rays share one grid lookup:
     // its four corners' (pixel_cell), which cost less than the samples' own lookups.
     static constexpr int kSharedCellMinStrata = 3;
+    // Camera samples handed to trace_paths at once.
+    static constexpr int kBatch = 16;
     // Verification samples draw from their own random stream, apart from the full pass's.
     static constexpr uint64_t kVerifyStream = uint64_t(1) << 40;
     // Largest difference between a pixel's corner mean and its centre, relative
@@ -148,6 +150,8 @@ class RenderJob {
     void for_strip(int strip, const PixelFn &pixel, BlockerCache &blockers);
     PixelSum trace_pixel(int x, int y, int strata, uint64_t stream, BlockerCache &blockers) const;
     Ray film_ray(double fx, double fy) const;
+    // The camera ray through film point (fx, fy) as the numerics test it.
+    Ray camera_ray(double fx, double fy) const;
     PathRecord trace_point(double fx, double fy, BlockerCache &blockers,
                            const Candidates *cell = nullptr) const;
     bool pixel_cell(int x, int y, Candidates &cell) const;
