@@ -379,9 +379,15 @@ def bench_scene(
     log(f"{path.name}: whole-process and thread scaling")
     for renderer in ("tracer", "mitsuba"):
         bench.process_seconds[renderer] = whole_process_seconds(path, renderer)
-    for label, threads in (("1", 1), ("all", None)):
-        timed = _timed(lambda t=threads: tracer.render(scene, spp=PROCESS_SPP, threads=t))
-        bench.thread_seconds[label] = statistics.median(timed.times)
+    # In turns, as the curves: timed one after the other, a slow spell of the
+    # machine during the one-thread runs gave scaling above the core count.
+    scaling = interleaved(
+        {
+            label: lambda t=threads: tracer.render(scene, spp=PROCESS_SPP, threads=t)
+            for label, threads in (("1", 1), ("all", None))
+        }
+    )
+    bench.thread_seconds = {label: _median(timed) for label, timed in scaling.items()}
     log(f"{path.name}: dispatch by kind against virtual calls; double against float32")
     bench.dispatch_seconds = dispatch_seconds(scene)
     bench.numerics = numerics_runs(scene, reference)
