@@ -115,17 +115,6 @@ class Timed:
     times: list[float]
 
 
-def _timed(render: Callable[[], object], repeats: int = REPEATS) -> Timed:
-    """Warm up once, then time `repeats` calls."""
-    warmup = result = render()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        result = render()
-        times.append(time.perf_counter() - start)
-    return Timed(warmup, result, times)
-
-
 def _errors(image: np.ndarray, reference: np.ndarray) -> tuple[float, float, float]:
     m = compare_images(image, reference).metrics()
     return m.delta_e_mean, m.delta_e_p99, m.ssim
@@ -210,8 +199,8 @@ def interleaved(
     repeats: int = REPEATS,
     round_seconds: float = 0.0,
 ) -> dict[str, Timed]:
-    """`_timed` for several renders at once, after one warm-up each, the renders
-    taking turns so that a slow spell of a shared machine falls on all of them alike.
+    """A warm-up call of each render, then `repeats` rounds that time each in turn,
+    so that a slow spell of a shared machine falls on all of them alike.
     With `round_seconds`, a render whose warm-up was quicker runs several times in
     each round (`runs_per_round`), so its median comes from more runs."""
     warmups, runs = {}, {}
