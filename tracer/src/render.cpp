@@ -152,11 +152,6 @@ Ray RenderJob::camera_ray(double fx, double fy) const {
     return ray;
 }
 
-PathRecord RenderJob::trace_point(double fx, double fy, BlockerCache &blockers,
-                                  const Candidates *cell) const {
-    return trace_path(scene_, camera_ray(fx, fy), cell, signatures(), &blockers);
-}
-
 // The camera grid's list for every ray through pixel (x, y), where the rays
 // through its four corners fall in one cell: a ray's direction is affine in its
 // film point, so every ray of the pixel lies in the cone of the corner rays.
@@ -227,8 +222,18 @@ void RenderJob::store(int x, int y, const PixelSum &sum, int samples) {
 void RenderJob::trace_pilot(int x, int y, BlockerCache &blockers) {
     const int w = scene_.camera.width, h = scene_.camera.height;
     size_t p = size_t(y) * w + x;
-    // The centre, whose record fills the masks and, for now, the image.
-    PathRecord centre = trace_point(x + 0.5, y + 0.5, blockers);
+    // The centre, then the corners this pixel owns: its top-left one, and on the
+    // last column or row the ones beyond, so that every corner is traced once and
+    // counted once. Traced together (trace_paths).
+    Ray rays[5];
+    int count = 0;
+    rays[count++] = camera_ray(x + 0.5, y + 0.5);
+    for (int cy = y; cy <= y + (y == h - 1); ++cy)
+        for (int cx = x; cx <= x + (x == w - 1); ++cx) rays[count++] = camera_ray(cx, cy);
+    PathRecord recs[5];
+    trace_paths(scene_, rays, count, nullptr, signatures(), &blockers, recs);
+    // The centre's record fills the masks and, for now, the image.
+    const PathRecord &centre = recs[0];
     PixelSum sum;
     sum.radiance = centre.radiance;
     sum.rays = centre.rays;
@@ -238,16 +243,14 @@ void RenderJob::trace_pilot(int x, int y, BlockerCache &blockers) {
     sum.reflected = centre.reflected;
     store(x, y, sum, 1);
     centre_signature_[p] = centre.signature;
-    // The corners this pixel owns: its top-left one, and on the last column or row
-    // the ones beyond, so that every corner is traced once and counted once.
+    const PathRecord *rec = recs + 1;
     for (int cy = y; cy <= y + (y == h - 1); ++cy)
-        for (int cx = x; cx <= x + (x == w - 1); ++cx) {
-            PathRecord rec = trace_point(cx, cy, blockers);
+        for (int cx = x; cx <= x + (x == w - 1); ++cx, ++rec) {
             CornerSample &c = corners_[size_t(cy) * (w + 1) + cx];
-            for (int k = 0; k < 3; ++k) c.radiance[k] = float(rec.radiance[k]);
-            c.signature = rec.signature;
+            for (int k = 0; k < 3; ++k) c.radiance[k] = float(rec->radiance[k]);
+            c.signature = rec->signature;
             out_.samples[p] += 1;
-            out_.rays[p] += rec.rays;
+            out_.rays[p] += rec->rays;
         }
 }
 

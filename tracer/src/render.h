@@ -152,8 +152,6 @@ class RenderJob {
     Ray film_ray(double fx, double fy) const;
     // The camera ray through film point (fx, fy) as the numerics test it.
     Ray camera_ray(double fx, double fy) const;
-    PathRecord trace_point(double fx, double fy, BlockerCache &blockers,
-                           const Candidates *cell = nullptr) const;
     bool pixel_cell(int x, int y, Candidates &cell) const;
     void store(int x, int y, const PixelSum &sum, int samples);
     void trace_pilot(int x, int y, BlockerCache &blockers);
