@@ -128,9 +128,10 @@ bool occluded_kinds(const Scene &s, const Ray &ray, Interval range, PrimRef skip
 }  // namespace
 
 // Candidates come only from grids, which exist only with the robust tests and
-// without virtual dispatch (build_direction_grids).
-bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit, PrimRef skip,
-                      const Candidates *only) const {
+// without virtual dispatch (build_direction_grids). Inlined into the integrator
+// (at link time), as occluded is: trace_lanes outgrew GCC's own limits for it.
+TRACER_INLINE_LTO bool Scene::intersect(const Ray &ray, Interval range, double &t_hit, PrimRef &hit,
+                                        PrimRef skip, const Candidates *only) const {
     if (only) return intersect_kinds<false>(*this, ray, range, t_hit, hit, skip, listed(*only));
     if (!shapes.empty()) return intersect_shapes(*this, ray, range, t_hit, hit, skip);
     return numerics.tutorial_intersect
