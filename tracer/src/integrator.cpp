@@ -185,13 +185,6 @@ void trace_lanes(const Scene &scene, const Ray *camera_rays, const Candidates *c
 
 }  // namespace
 
-PathRecord trace_path(const Scene &scene, const Ray &camera_ray, const Candidates *camera_cell,
-                      bool signature, BlockerCache *blockers) {
-    PathRecord rec;
-    trace_lanes<1>(scene, &camera_ray, camera_cell, signature, blockers, &rec);
-    return rec;
-}
-
 void trace_paths(const Scene &scene, const Ray *camera_rays, int count,
                  const Candidates *camera_cell, bool signature, BlockerCache *blockers,
                  PathRecord *out) {

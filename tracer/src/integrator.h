@@ -24,18 +24,13 @@ struct PathRecord {
     uint32_t rays = 0;  // rays traced: the camera ray, shadow rays, reflected rays
 };
 
-// (The ray by reference: passed by value, GCC built its 48 bytes on the stack in
-// pieces and reloaded them in others, a failed store forward per sample.)
-// The camera ray starts at scene.camera.position: the camera's direction grid
-// (direction_grid.h) lists what it can meet from there, in `camera_cell` where the
-// caller holds that list for a whole pixel, else looked up here. Shadow rays try
-// the blockers in `blockers` first, where the caller keeps them (blocker_cache.h).
-PathRecord trace_path(const Scene &scene, const Ray &camera_ray,
-                      const Candidates *camera_cell = nullptr, bool signature = true,
-                      BlockerCache *blockers = nullptr);
-
-// The paths of `count` camera rays, traced a few at a time together
-// (integrator.cpp says why): record i is what trace_path gives for ray i alone.
+// The paths of `count` camera rays, into out[0..count). They start at
+// scene.camera.position: the camera's direction grid (direction_grid.h) lists
+// what they can meet from there, in `camera_cell` where the caller holds that list
+// for all of them, else looked up per ray. Shadow rays try the blockers in
+// `blockers` first, where the caller keeps them (blocker_cache.h); `signature`
+// asks for PathRecord::signature. A few paths are traced together (integrator.cpp
+// says why), and each record is what its ray gives alone.
 void trace_paths(const Scene &scene, const Ray *camera_rays, int count,
                  const Candidates *camera_cell, bool signature, BlockerCache *blockers,
                  PathRecord *out);

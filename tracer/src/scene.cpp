@@ -5,8 +5,8 @@
 #include "primitive_hit.h"
 #include "shape.h"
 
-// Scene::occluded, normal and project are defined here and inlined into
-// trace_path by link-time optimisation (TRACER_INLINE_LTO); not being declared
+// Scene::intersect, occluded, normal and project are defined here and inlined
+// into the integrator by link-time optimisation (TRACER_INLINE_LTO); not being declared
 // inline, they draw GCC's note that they "might not be inlinable" (without LTO
 // they are not, and are called).
 #pragma GCC diagnostic ignored "-Wattributes"

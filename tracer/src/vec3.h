@@ -9,7 +9,7 @@
 // TRACER_NOINLINE keeps a function out of its callers. TRACER_INLINE_LTO marks a
 // function defined in one .cpp that link-time optimisation must inline into its
 // callers in others (without LTO it is an ordinary call): GCC's own limits kept
-// the scene's queries out of trace_path, whose size they would grow.
+// the scene's queries out of the integrator, whose size they would grow.
 #if defined(__GNUC__)
 #define TRACER_INLINE inline __attribute__((always_inline))
 #define TRACER_NOINLINE __attribute__((noinline))
