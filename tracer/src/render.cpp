@@ -70,6 +70,15 @@ RenderOutput RenderJob::take_output() {
 
 void RenderJob::drive() {
     const int full = n_ * n_;
+    if (passes_ == 1 && full == 1) {
+        // Every kRowBatch-th pixel traces itself and the next ones of its row (a
+        // strip is whole rows, so one worker holds them all).
+        const int w = scene_.camera.width;
+        run_pass([&](int x, int y, BlockerCache &b) {
+            if (x % kRowBatch == 0) trace_row(x, y, std::min(kRowBatch, w - x), b);
+        });
+        return;
+    }
     if (passes_ == 1) {
         run_pass(
             [&](int x, int y, BlockerCache &b) { store(x, y, trace_pixel(x, y, n_, 0, b), full); });
@@ -189,19 +198,41 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t st
             }
             trace_paths(scene_, rays, n, shared ? &cell : nullptr, signatures(), &blockers, recs);
         }
-        const PathRecord &rec = recs[s % kBatch];
-        sum.radiance += rec.radiance;
-        sum.rays += rec.rays;
-        if (rec.first.kind >= 0) sum.kinds |= uint8_t(1u << rec.first.kind);
-        if (s == central) sum.object = rec.first_object;
-        sum.shadowed |= rec.shadowed;
-        sum.reflected = sum.reflected || rec.reflected;
-        if (!signatures()) continue;  // the rest only adaptive sampling reads
-        if (s == 0) sum.signature = rec.signature;
-        sum.uniform = sum.uniform && rec.signature == sum.signature;
-        sum.lo = min(sum.lo, rec.radiance), sum.hi = max(sum.hi, rec.radiance);
+        sum.add(recs[s % kBatch], s, central, signatures());
     }
     return sum;
+}
+
+void RenderJob::PixelSum::add(const PathRecord &rec, int s, int central, bool signatures) {
+    radiance += rec.radiance;
+    rays += rec.rays;
+    if (rec.first.kind >= 0) kinds |= uint8_t(1u << rec.first.kind);
+    if (s == central) object = rec.first_object;
+    shadowed |= rec.shadowed;
+    reflected = reflected || rec.reflected;
+    if (!signatures) return;  // the rest only adaptive sampling reads
+    if (s == 0) signature = rec.signature;
+    uniform = uniform && rec.signature == signature;
+    lo = min(lo, rec.radiance), hi = max(hi, rec.radiance);
+}
+
+void RenderJob::trace_row(int x, int y, int count, BlockerCache &blockers) {
+    // Each pixel's one sample as trace_pixel takes it: stratum (0, 0), stream 0.
+    Ray rays[kRowBatch];
+    PathRecord recs[kRowBatch];
+    for (int k = 0; k < count; ++k) {
+        const uint64_t key =
+            pixel_key(scene_.settings.seed, uint64_t(y) * scene_.camera.width + x + k);
+        double u, v;
+        jitter(key, 0, u, v);
+        rays[k] = camera_ray(x + k + u, y + v);
+    }
+    trace_paths(scene_, rays, count, nullptr, signatures(), &blockers, recs);
+    for (int k = 0; k < count; ++k) {
+        PixelSum sum;
+        sum.add(recs[k], 0, 0, signatures());
+        store(x + k, y, sum, 1);
+    }
 }
 
 void RenderJob::store(int x, int y, const PixelSum &sum, int samples) {
@@ -233,16 +264,10 @@ void RenderJob::trace_pilot(int x, int y, BlockerCache &blockers) {
     PathRecord recs[5];
     trace_paths(scene_, rays, count, nullptr, signatures(), &blockers, recs);
     // The centre's record fills the masks and, for now, the image.
-    const PathRecord &centre = recs[0];
     PixelSum sum;
-    sum.radiance = centre.radiance;
-    sum.rays = centre.rays;
-    if (centre.first.kind >= 0) sum.kinds = uint8_t(1u << centre.first.kind);
-    sum.object = centre.first_object;
-    sum.shadowed = centre.shadowed;
-    sum.reflected = centre.reflected;
+    sum.add(recs[0], 0, 0, signatures());
     store(x, y, sum, 1);
-    centre_signature_[p] = centre.signature;
+    centre_signature_[p] = recs[0].signature;
     const PathRecord *rec = recs + 1;
     for (int cy = y; cy <= y + (y == h - 1); ++cy)
         for (int cx = x; cx <= x + (x == w - 1); ++cx, ++rec) {

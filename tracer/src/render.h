@@ -80,6 +80,9 @@ class RenderJob {
     static constexpr int kSharedCellMinStrata = 3;
     // Camera samples handed to trace_paths at once.
     static constexpr int kBatch = 16;
+    // At one sample per pixel, this many neighbouring pixels' samples are traced
+    // together instead: one at a time they would overlap with nothing.
+    static constexpr int kRowBatch = 4;
     // Verification samples draw from their own random stream, apart from the full pass's.
     static constexpr uint64_t kVerifyStream = uint64_t(1) << 40;
     // Largest difference between a pixel's corner mean and its centre, relative
@@ -134,6 +137,10 @@ class RenderJob {
         uint64_t signature = 0;  // of the first sample
         bool uniform = true;     // every sample had the first one's signature
         Vec3 lo{kInfinity, kInfinity, kInfinity}, hi{-kInfinity, -kInfinity, -kInfinity};
+
+        // Adds sample s's record; sample `central` is the one nearest the centre,
+        // and with `signatures` the adaptive pass's fields are kept too.
+        void add(const PathRecord &rec, int s, int central, bool signatures);
     };
     // What the pilot says of a pixel.
     enum class Pilot { kKeep, kVerify, kSoftEdge, kRefine };
@@ -149,6 +156,8 @@ class RenderJob {
     void run_pass(const PixelFn &pixel);
     void for_strip(int strip, const PixelFn &pixel, BlockerCache &blockers);
     PixelSum trace_pixel(int x, int y, int strata, uint64_t stream, BlockerCache &blockers) const;
+    // The plain pass at one sample per pixel: pixels x..x + count - 1 of row y.
+    void trace_row(int x, int y, int count, BlockerCache &blockers);
     Ray film_ray(double fx, double fy) const;
     // The camera ray through film point (fx, fy) as the numerics test it.
     Ray camera_ray(double fx, double fy) const;
