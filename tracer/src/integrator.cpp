@@ -49,7 +49,7 @@ TRACER_INLINE void light_term(const Scene &scene, int i, PrimRef hit, Vec3 p, Ve
 // would otherwise give infinite radiance).
 double light_floor(Vec3 p) { return kRelativeOffset * std::max(1.0, max_abs_component(p)); }
 
-// One path between the steps of trace_paths.
+// One path between the steps of trace_lanes.
 struct Lane {
     PathRecord rec;
     Vec3 throughput{1, 1, 1};
@@ -75,16 +75,17 @@ struct Lane {
     uint32_t blocked = 0;
 };
 
+// Paths traced together. Measured on showcase-640 at 16 spp, one thread, best of
+// three, cycling through the builds: one path at a time 610 ms, 2 lanes 562, 4
+// lanes 545, 8 lanes 568 (more lanes hold more state than the registers and the
+// window take).
+constexpr int kLanes = 4;
+
 // The paths of N camera rays, bounce by bounce and, within a bounce, step by step
 // for every path before the next step: the paths are independent, so the core's
 // out-of-order window overlaps one path's chains of square roots and divisions
 // with another's work (one path at a time leaves them exposed). Each path does
 // exactly the arithmetic it did alone, so the records do not depend on N.
-// Paths traced together. Measured on showcase-640 at 16 spp, one thread, best of
-// three, cycling through the builds: 1 lane 610 ms, 2 lanes 562, 4 lanes 545, 8
-// lanes 568 (more lanes hold more state than the registers and the window take).
-constexpr int kLanes = 4;
-
 template <int N>
 void trace_lanes(const Scene &scene, const Ray *camera_rays, const Candidates *camera_cell,
                  bool signature, BlockerCache *blockers, PathRecord *out) {
