@@ -33,7 +33,12 @@ target_link_libraries(tracer_core PUBLIC Threads::Threads)
 # of the instructions of a diffuse bench scene, measured with callgrind). Public:
 # the module that links the core compiles it again in its link-time optimisation.
 target_compile_options(tracer_core PRIVATE -Wall -Wextra)
-target_compile_options(tracer_core PUBLIC -fno-math-errno)
+# -ffp-contract=off: GCC contracts a * b + c into one FMA in C++ whatever the
+# standard mode, wherever the target has FMA (-march=native, x86-64-v3); that
+# changes roundings, and the digests of the tutorial-mode and two adaptive mesh
+# renders changed with -march=x86-64-v3 until this was given. The baseline target
+# has no FMA, so this changes nothing there.
+target_compile_options(tracer_core PUBLIC -fno-math-errno -ffp-contract=off)
 
 option(TRACER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(TRACER_SANITIZE)
@@ -56,7 +61,7 @@ target_link_libraries(_core PRIVATE tracer_core)
 # Link-time optimisation lets the integrator inline the scene's intersection
 # routines across files (about 3% fewer instructions per sample); off where the
 # toolchain lacks it. It changes no arithmetic: there is no -ffast-math and no
-# contraction into FMA in ISO C++ mode, so images stay bit-identical.
+# contraction into FMA (-ffp-contract=off above), so images stay bit-identical.
 include(CheckIPOSupported)
 check_ipo_supported(RESULT tracer_ipo OUTPUT tracer_ipo_why LANGUAGES CXX)
 if(tracer_ipo AND NOT TRACER_SANITIZE)
