@@ -161,6 +161,19 @@ Ray RenderJob::camera_ray(double fx, double fy) const {
     return ray;
 }
 
+uint64_t RenderJob::key_of(int x, int y) const {
+    return pixel_key(scene_.settings.seed, uint64_t(y) * scene_.camera.width + x);
+}
+
+// Sample s of pixel (x, y) covers stratum (s % strata, s / strata), of `width`
+// 1 / strata, jittered within it from the pixel's key and `stream`.
+TRACER_INLINE Ray RenderJob::sample_ray(int x, int y, uint64_t key, int strata, double width,
+                                        uint64_t stream, int s) const {
+    double u, v;
+    jitter(key, stream + uint64_t(s), u, v);
+    return camera_ray(x + (s % strata + u) * width, y + (s / strata + v) * width);
+}
+
 // The camera grid's list for every ray through pixel (x, y), where the rays
 // through its four corners fall in one cell: a ray's direction is affine in its
 // film point, so every ray of the pixel lies in the cone of the corner rays.
@@ -172,7 +185,7 @@ bool RenderJob::pixel_cell(int x, int y, Candidates &cell) const {
 
 RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t stream,
                                            BlockerCache &blockers) const {
-    const uint64_t key = pixel_key(scene_.settings.seed, uint64_t(y) * scene_.camera.width + x);
+    const uint64_t key = key_of(x, y);
     const int central = (strata / 2) * strata + strata / 2;  // stratum nearest the centre
     PixelSum sum;
     // Sample s covers stratum (s % n, s / n), jittered within it; the samples are
@@ -190,12 +203,8 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t st
     for (int s = 0; s < count; ++s) {
         if (s % kBatch == 0) {
             const int n = std::min(kBatch, count - s);
-            for (int k = 0; k < n; ++k) {
-                double u, v;
-                jitter(key, stream + uint64_t(s + k), u, v);
-                const int sx = (s + k) % strata, sy = (s + k) / strata;
-                rays[k] = camera_ray(x + (sx + u) * width, y + (sy + v) * width);
-            }
+            for (int k = 0; k < n; ++k)
+                rays[k] = sample_ray(x, y, key, strata, width, stream, s + k);
             trace_paths(scene_, rays, n, shared ? &cell : nullptr, signatures(), &blockers, recs);
         }
         sum.add(recs[s % kBatch], s, central, signatures());
@@ -217,16 +226,10 @@ void RenderJob::PixelSum::add(const PathRecord &rec, int s, int central, bool si
 }
 
 void RenderJob::trace_row(int x, int y, int count, BlockerCache &blockers) {
-    // Each pixel's one sample as trace_pixel takes it: stratum (0, 0), stream 0.
+    // Each pixel's one sample as trace_pixel takes it: 1 stratum, stream 0.
     Ray rays[kRowBatch];
     PathRecord recs[kRowBatch];
-    for (int k = 0; k < count; ++k) {
-        const uint64_t key =
-            pixel_key(scene_.settings.seed, uint64_t(y) * scene_.camera.width + x + k);
-        double u, v;
-        jitter(key, 0, u, v);
-        rays[k] = camera_ray(x + k + u, y + v);
-    }
+    for (int k = 0; k < count; ++k) rays[k] = sample_ray(x + k, y, key_of(x + k, y), 1, 1.0, 0, 0);
     trace_paths(scene_, rays, count, nullptr, signatures(), &blockers, recs);
     for (int k = 0; k < count; ++k) {
         PixelSum sum;
@@ -256,27 +259,30 @@ void RenderJob::trace_pilot(int x, int y, BlockerCache &blockers) {
     // The centre, then the corners this pixel owns: its top-left one, and on the
     // last column or row the ones beyond, so that every corner is traced once and
     // counted once. Traced together (trace_paths).
-    Ray rays[5];
+    constexpr int kMost = 5;  // the centre and, at the last pixel, four corners
+    Ray rays[kMost];
+    size_t corner[kMost];  // the index of ray k's corner, from k = 1
     int count = 0;
     rays[count++] = camera_ray(x + 0.5, y + 0.5);
     for (int cy = y; cy <= y + (y == h - 1); ++cy)
-        for (int cx = x; cx <= x + (x == w - 1); ++cx) rays[count++] = camera_ray(cx, cy);
-    PathRecord recs[5];
+        for (int cx = x; cx <= x + (x == w - 1); ++cx) {
+            corner[count] = size_t(cy) * (w + 1) + cx;
+            rays[count++] = camera_ray(cx, cy);
+        }
+    PathRecord recs[kMost];
     trace_paths(scene_, rays, count, nullptr, signatures(), &blockers, recs);
     // The centre's record fills the masks and, for now, the image.
     PixelSum sum;
     sum.add(recs[0], 0, 0, signatures());
     store(x, y, sum, 1);
     centre_signature_[p] = recs[0].signature;
-    const PathRecord *rec = recs + 1;
-    for (int cy = y; cy <= y + (y == h - 1); ++cy)
-        for (int cx = x; cx <= x + (x == w - 1); ++cx, ++rec) {
-            CornerSample &c = corners_[size_t(cy) * (w + 1) + cx];
-            for (int k = 0; k < 3; ++k) c.radiance[k] = float(rec->radiance[k]);
-            c.signature = rec->signature;
-            out_.samples[p] += 1;
-            out_.rays[p] += rec->rays;
-        }
+    for (int k = 1; k < count; ++k) {
+        CornerSample &c = corners_[corner[k]];
+        for (int i = 0; i < 3; ++i) c.radiance[i] = float(recs[k].radiance[i]);
+        c.signature = recs[k].signature;
+        out_.samples[p] += 1;
+        out_.rays[p] += recs[k].rays;
+    }
 }
 
 // A pixel's four pilot corners: top left, top right, bottom left, bottom right.

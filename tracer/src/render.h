@@ -161,6 +161,9 @@ class RenderJob {
     Ray film_ray(double fx, double fy) const;
     // The camera ray through film point (fx, fy) as the numerics test it.
     Ray camera_ray(double fx, double fy) const;
+    uint64_t key_of(int x, int y) const;  // the pixel's random key
+    Ray sample_ray(int x, int y, uint64_t key, int strata, double width, uint64_t stream,
+                   int s) const;
     bool pixel_cell(int x, int y, Candidates &cell) const;
     void store(int x, int y, const PixelSum &sum, int samples);
     void trace_pilot(int x, int y, BlockerCache &blockers);
