@@ -4,6 +4,7 @@
 #include <new>
 
 #include "sampler.h"
+#include "scratch.h"
 #include "spawn.h"
 
 namespace tracer {
@@ -61,10 +62,7 @@ struct Lane {
     PrimRef skip;
     // The reflected ray, written only when one is spawned: a Spawned's members
     // zero themselves, ten stores per sample that most paths never read.
-    union NextRay {
-        Spawned spawned;
-        NextRay() {}
-    } next;
+    Scratch<Spawned, 1> next;
     bool live = true;
     // This bounce's hit and shading frame.
     PrimRef hit;
@@ -175,13 +173,13 @@ void trace_lanes(const Scene &scene, const Ray *camera_rays, const Candidates *c
             Vec3 d = normalize(ray.d);
             Vec3 r = scene.faults.unmirrored_reflection ? d : d - lane.n * (2.0 * dot(d, lane.n));
             lane.throughput = lane.throughput * m.mirror_color * m.k;
-            const Spawned &spawned = *new (&lane.next.spawned)
-                                         Spawned(spawn_towards(scene, lane.hit, lane.p, lane.n, r));
+            const Spawned &spawned =
+                lane.next.set(0, spawn_towards(scene, lane.hit, lane.p, lane.n, r));
             lane.bounce = &spawned.ray, lane.range = spawned.range, lane.skip = spawned.skip;
             rec.reflected = true;
         }
     }
-    for (int l = 0; l < N; ++l) out[l] = lanes[l].rec;
+    for (int l = 0; l < N; ++l) new (&out[l]) PathRecord(lanes[l].rec);
 }
 
 }  // namespace

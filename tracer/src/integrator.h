@@ -24,7 +24,8 @@ struct PathRecord {
     uint32_t rays = 0;  // rays traced: the camera ray, shadow rays, reflected rays
 };
 
-// The paths of `count` camera rays, into out[0..count). They start at
+// The paths of `count` camera rays, constructed in out[0..count) (which may be
+// unconstructed storage, as a Scratch is). They start at
 // scene.camera.position: the camera's direction grid (direction_grid.h) lists
 // what they can meet from there, in `camera_cell` where the caller holds that list
 // for all of them, else looked up per ray. Shadow rays try the blockers in

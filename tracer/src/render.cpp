@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sampler.h"
+#include "scratch.h"
 #include "shape.h"
 
 namespace tracer {
@@ -198,14 +199,15 @@ RenderJob::PixelSum RenderJob::trace_pixel(int x, int y, int strata, uint64_t st
     // Samples are traced a batch at a time (trace_paths), their records summed in
     // sample order.
     const int count = strata * strata;
-    Ray rays[kBatch];
-    PathRecord recs[kBatch];
+    Scratch<Ray, kBatch> rays;
+    Scratch<PathRecord, kBatch> recs;
     for (int s = 0; s < count; ++s) {
         if (s % kBatch == 0) {
             const int n = std::min(kBatch, count - s);
             for (int k = 0; k < n; ++k)
-                rays[k] = sample_ray(x, y, key, strata, width, stream, s + k);
-            trace_paths(scene_, rays, n, shared ? &cell : nullptr, signatures(), &blockers, recs);
+                rays.set(k, sample_ray(x, y, key, strata, width, stream, s + k));
+            trace_paths(scene_, rays.data(), n, shared ? &cell : nullptr, signatures(), &blockers,
+                        recs.data());
         }
         sum.add(recs[s % kBatch], s, central, signatures());
     }
@@ -227,10 +229,11 @@ void RenderJob::PixelSum::add(const PathRecord &rec, int s, int central, bool si
 
 void RenderJob::trace_row(int x, int y, int count, BlockerCache &blockers) {
     // Each pixel's one sample as trace_pixel takes it: 1 stratum, stream 0.
-    Ray rays[kRowBatch];
-    PathRecord recs[kRowBatch];
-    for (int k = 0; k < count; ++k) rays[k] = sample_ray(x + k, y, key_of(x + k, y), 1, 1.0, 0, 0);
-    trace_paths(scene_, rays, count, nullptr, signatures(), &blockers, recs);
+    Scratch<Ray, kRowBatch> rays;
+    Scratch<PathRecord, kRowBatch> recs;
+    for (int k = 0; k < count; ++k)
+        rays.set(k, sample_ray(x + k, y, key_of(x + k, y), 1, 1.0, 0, 0));
+    trace_paths(scene_, rays.data(), count, nullptr, signatures(), &blockers, recs.data());
     for (int k = 0; k < count; ++k) {
         PixelSum sum;
         sum.add(recs[k], 0, 0, signatures());
@@ -260,17 +263,17 @@ void RenderJob::trace_pilot(int x, int y, BlockerCache &blockers) {
     // last column or row the ones beyond, so that every corner is traced once and
     // counted once. Traced together (trace_paths).
     constexpr int kMost = 5;  // the centre and, at the last pixel, four corners
-    Ray rays[kMost];
+    Scratch<Ray, kMost> rays;
     size_t corner[kMost];  // the index of ray k's corner, from k = 1
     int count = 0;
-    rays[count++] = camera_ray(x + 0.5, y + 0.5);
+    rays.set(count++, camera_ray(x + 0.5, y + 0.5));
     for (int cy = y; cy <= y + (y == h - 1); ++cy)
         for (int cx = x; cx <= x + (x == w - 1); ++cx) {
             corner[count] = size_t(cy) * (w + 1) + cx;
-            rays[count++] = camera_ray(cx, cy);
+            rays.set(count++, camera_ray(cx, cy));
         }
-    PathRecord recs[kMost];
-    trace_paths(scene_, rays, count, nullptr, signatures(), &blockers, recs);
+    Scratch<PathRecord, kMost> recs;
+    trace_paths(scene_, rays.data(), count, nullptr, signatures(), &blockers, recs.data());
     // The centre's record fills the masks and, for now, the image.
     PixelSum sum;
     sum.add(recs[0], 0, 0, signatures());
