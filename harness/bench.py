@@ -4,9 +4,9 @@ For each scene: a converged Mitsuba reference (cached); then the tracer at each
 spp (plain and adaptive) and Mitsuba at the same spp with its independent,
 stratified and multijitter samplers (and its stock `path` integrator where the
 scene has no reflection). Every run is timed warm (median of `REPEATS` rounds
-after a warm-up, more runs per round for the cheapest; Mitsuba's JIT compilation,
-paid in the warm-up, is reported apart) and compared with the reference (Delta E
-mean / p99, SSIM). From the curves: the throughput at equal spp, and the speed-up
+after a warm-up, more runs per round for the cheapest and more rounds where
+rounds are short; Mitsuba's JIT compilation, paid in the warm-up, is reported
+apart) and compared with the reference (Delta E mean / p99, SSIM). From the curves: the throughput at equal spp, and the speed-up
 at equal error, where the time each configuration needs to reach a target Delta E
 is interpolated on its log-log curve.
 """
@@ -44,6 +44,14 @@ REPEATS = 3
 # three runs of three).
 CHEAP_ROUND_SECONDS = 0.5
 CHEAP_RUNS_PER_ROUND = 3
+# And at an spp whose rounds are short, rounds go on past REPEATS until they have
+# lasted CURVE_SPAN_SECONDS, up to MAX_ROUNDS: this machine's slow spells last a
+# second or two, as long as three whole rounds at 1 or 4 spp, and one that fell on
+# two of the three moved a 4-spp throughput ratio from x3.6 to x2.85 (mirrors-and-
+# mesh) and another x3.6 to x2.9 (showcase-640). Rounds at 16 spp and more take
+# 4 s or longer, so there it stays REPEATS.
+CURVE_SPAN_SECONDS = 10.0
+MAX_ROUNDS = 9
 # Target errors of the equal-error speed-up: near-converged, and the default gate.
 TARGET_ERRORS = (0.005, 0.05)
 # spp of the whole-process, thread-scaling and dispatch runs.
@@ -183,7 +191,13 @@ def curve_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int]) 
     runs = []
     for spp in spps:
         renders = _renders_at(scene, spp)
-        for name, timed in interleaved(renders, round_seconds=CHEAP_ROUND_SECONDS).items():
+        timings = interleaved(
+            renders,
+            round_seconds=CHEAP_ROUND_SECONDS,
+            span_seconds=CURVE_SPAN_SECONDS,
+            max_repeats=MAX_ROUNDS,
+        )
+        for name, timed in timings.items():
             runs.append(_run(name, spp, timed, reference, pixels))
     order = [
         "tracer",
@@ -198,11 +212,15 @@ def interleaved(
     renders: dict[str, Callable[[], object]],
     repeats: int = REPEATS,
     round_seconds: float = 0.0,
+    span_seconds: float = 0.0,
+    max_repeats: int | None = None,
 ) -> dict[str, Timed]:
     """A warm-up call of each render, then `repeats` rounds that time each in turn,
     so that a slow spell of a shared machine falls on all of them alike.
     With `round_seconds`, a render whose warm-up was quicker runs several times in
-    each round (`runs_per_round`), so its median comes from more runs."""
+    each round (`runs_per_round`), so its median comes from more runs. With
+    `span_seconds`, more rounds follow until the rounds have lasted that long, up
+    to `max_repeats` in all."""
     warmups, runs = {}, {}
     for name, render in renders.items():
         start = time.perf_counter()
@@ -210,7 +228,11 @@ def interleaved(
         runs[name] = runs_per_round(time.perf_counter() - start, round_seconds)
     results = dict(warmups)
     times: dict[str, list[float]] = {name: [] for name in renders}
-    for _ in range(repeats):
+    most = max(repeats, max_repeats or repeats)
+    began = time.perf_counter()
+    for done in range(most):
+        if done >= repeats and time.perf_counter() - began >= span_seconds:
+            break
         for name, render in renders.items():
             for _ in range(runs[name]):
                 start = time.perf_counter()

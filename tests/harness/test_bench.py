@@ -75,6 +75,22 @@ def test_cheap_renders_run_more_often_per_round_and_slow_ones_once():
     assert runs_per_round(1e-9, 0.0) == 1
 
 
+def test_short_rounds_go_on_until_they_span_the_time_asked_up_to_the_cap(monkeypatch):
+    from harness import bench
+
+    def count(**kw):
+        return len(interleaved({"a": lambda: None}, 3, **kw)["a"].times)
+
+    assert count(span_seconds=60.0, max_repeats=7) == 7  # instant rounds: to the cap
+    assert count(span_seconds=0.0, max_repeats=7) == 3
+    assert count() == 3
+    # Rounds of 2 s each (every reading of the clock moves it 1 s): three of them
+    # already span 5 s, so no more follow.
+    clock = iter(range(1000))
+    monkeypatch.setattr(bench.time, "perf_counter", lambda: float(next(clock)))
+    assert count(span_seconds=5.0, max_repeats=7) == 3
+
+
 def test_curves_take_turns_at_each_spp_and_come_back_grouped(monkeypatch):
     import types
 
@@ -97,10 +113,11 @@ def test_curves_take_turns_at_each_spp_and_come_back_grouped(monkeypatch):
     monkeypatch.setattr(bench, "_errors", lambda image, reference: (0.1, 0.2, 0.9))
     scene = types.SimpleNamespace(camera=types.SimpleNamespace(width=2, height=3))
     runs = bench.curve_runs(scene, np.zeros(1), [1, 4])
-    # Per spp: one warm-up each, then REPEATS rounds, the two renderers alternating;
-    # these instant renders are the cheapest kind, run CHEAP_RUNS_PER_ROUND times a round.
+    # Per spp: one warm-up each, then rounds with the two renderers alternating;
+    # these instant renders are the cheapest kind, run CHEAP_RUNS_PER_ROUND times a
+    # round, and their rounds never fill CURVE_SPAN_SECONDS, so there are MAX_ROUNDS.
     cheap = bench.CHEAP_RUNS_PER_ROUND
-    rounds = ([("tracer", 1)] * cheap + [("mitsuba-stratified", 1)] * cheap) * bench.REPEATS
+    rounds = ([("tracer", 1)] * cheap + [("mitsuba-stratified", 1)] * cheap) * bench.MAX_ROUNDS
     per_spp = [("tracer", 1), ("mitsuba-stratified", 1)] + rounds
     assert calls == per_spp + [(n, 4) for n, _ in per_spp]
     assert [(r.renderer, r.spp) for r in runs] == [
