@@ -6,9 +6,10 @@ stratified and multijitter samplers (and its stock `path` integrator where the
 scene has no reflection). Every run is timed warm (median of `REPEATS` rounds
 after a warm-up, more runs per round for the cheapest and more rounds where
 rounds are short; Mitsuba's JIT compilation, paid in the warm-up, is reported
-apart) and compared with the reference (Delta E mean / p99, SSIM). From the curves: the throughput at equal spp, and the speed-up
-at equal error, where the time each configuration needs to reach a target Delta E
-is interpolated on its log-log curve.
+apart) and compared with the reference (Delta E mean / p99, SSIM). From the
+curves: the throughput at equal spp, and the speed-up at equal error, where the
+time each configuration needs to reach a target Delta E is interpolated on its
+log-log curve.
 """
 
 from __future__ import annotations
