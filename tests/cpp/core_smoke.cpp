@@ -258,6 +258,11 @@ CellEdge cell_edge(Random &random) {
         normalize(axis_vector(a, s) + axis_vector((a + 1) % 3, ub)), (a + 2) % 3};
 }
 
+// Whether a grid's list of `count` ids holds `id`.
+bool lists(const int32_t *ids, int count, int id) {
+    return std::find(ids, ids + count, id) != ids + count;
+}
+
 // Direction grids (direction_grid.h) must list every primitive a ray of the cell
 // can hit. Around each of 100 apexes, 64 spheres are set tangent to a cell edge's
 // plane (or a face edge's) on one side or the other, within 1e-16..1e-9 of their
@@ -269,9 +274,6 @@ int grid_violations() {
     Random random{11};
     auto next = [&] { return random.next(); };
     auto unit = [&] { return random.unit(); };
-    auto lists = [](const int32_t *ids, int count, int id) {
-        return std::find(ids, ids + count, id) != ids + count;
-    };
     auto misses = [&](const Candidates &c, int j, const Sphere &s, const InfiniteCylinder &cyl,
                       const Ray &ray, Interval range) {
         double t;
@@ -391,10 +393,9 @@ int mirror_violations(int &vouched) {
                 if (!grid.candidates(ray, only)) continue;
                 vouched += !moved;
                 double t;
-                const int32_t *ids = only.spheres(), *end = ids + only.sphere_count();
-                const bool listed = std::find(ids, end, j) != end;
-                if (!listed && Sphere::at(spheres[j].center, spheres[j].radius)
-                                   .intersect(ray, {0.0, kInfinity}, t))
+                if (!lists(only.spheres(), only.sphere_count(), j) &&
+                    Sphere::at(spheres[j].center, spheres[j].radius)
+                        .intersect(ray, {0.0, kInfinity}, t))
                     ++bad;
             }
     }
