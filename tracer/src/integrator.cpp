@@ -68,9 +68,9 @@ struct Lane {
     PrimRef hit;
     const Material *material = nullptr;
     Vec3 p, n;
-    bool lit = false;  // direct light is gathered here
-    Vec3 light;        // its sum over the lights
-    uint32_t blocked = 0;
+    bool lit = false;      // direct light is gathered here
+    Vec3 light;            // its sum over the lights
+    uint32_t blocked = 0;  // bit i: light i's shadow ray was blocked
 };
 
 // Paths traced together. Measured on showcase-640 at 16 spp, one thread, best of
@@ -148,6 +148,7 @@ void trace_lanes(const Scene &scene, const Ray *camera_rays, const Candidates *c
         }
         if (!any) break;
         // Step 3: direct light from every point light, light by light for every path.
+        // (light_floor is recomputed per light: kept in the Lane it was 3% slower.)
         const int lights = int(scene.lights.size());
         for (int i = 0; i < lights; ++i)
             for (Lane &lane : lanes)
@@ -161,7 +162,7 @@ void trace_lanes(const Scene &scene, const Ray *camera_rays, const Candidates *c
             PathRecord &rec = lane.rec;
             const Material &m = *lane.material;
             const bool shows = m.shows_direct_light();
-            const uint32_t shadowed = lane.lit ? lane.blocked : 0;
+            const uint32_t shadowed = lane.blocked;  // 0 where not lit: no light was tried
             if (lane.lit) rec.radiance += lane.throughput * (lane.light * m.color * (1.0 - m.k));
             if (shows && signature) rec.signature = mix64(rec.signature ^ shadowed);
             if (depth == 0) rec.shadowed = shadowed;
