@@ -18,6 +18,7 @@ from __future__ import annotations
 from collections.abc import Collection
 from dataclasses import dataclass
 
+from . import _core
 from .convexity import lies_behind_its_facets
 from .numerics import numerics_flags
 from .scene import FiniteCylinder, InfiniteCylinder, Mesh, Plane, Scene, Sphere, Triangle
@@ -164,7 +165,11 @@ def explain(plan: Plan, adaptive: bool, numerics: str, threads: int | None) -> l
         f"precision: {plan.precision} throughout (numerics '{numerics}')",
         f"analytic primitives: {plan.analytic}, tested in a flat loop by kind (no BVH)",
         f"triangles: {plan.triangles}"
-        + (", in a binned-SAH BVH, watertight test" if plan.triangles else "")
+        + (
+            f", in a binned-SAH BVH of 4-wide nodes ({_core.box_test()} box tests), watertight test"
+            if plan.triangles
+            else ""
+        )
         + (
             "; one mesh lying behind each of its facets: shadow rays leaving it skip its BVH"
             if plan.mesh_behind_facets

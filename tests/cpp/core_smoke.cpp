@@ -74,24 +74,36 @@ bool render(const Scene &s, int threads, std::vector<float> &image) {
     return true;
 }
 
-// The SSE2 slab test and the scalar one agree, on hits and entry distances, on
-// random boxes and rays and on the NaN cases: origins exactly on a slab of a box
-// the ray runs parallel to, with +0 and -0 direction components. Returns the
-// number of disagreements.
+// The SSE2 slab test, the AVX one (where the CPU has it) and the scalar one agree,
+// on hits and entry distances, on random boxes and rays and on the NaN cases:
+// origins exactly on a slab of a box the ray runs parallel to, with +0 and -0
+// direction components. Four boxes: two as the pairs give them, one flat in x,
+// one wide. Returns the number of disagreements.
 int slab_disagreements() {
-    const float lo[3][2] = {{-1.0f, 0.5f}, {0.0f, -1.0f}, {2.0f, 2.0f}};
-    const float hi[3][2] = {{1.0f, 1.0f}, {0.5f, 0.0f}, {3.0f, 2.5f}};
+    const float lo[3][4] = {
+        {-1.0f, 0.5f, 0.25f, -3.0f}, {0.0f, -1.0f, -1.0f, -3.0f}, {2.0f, 2.0f, 1.0f, -3.0f}};
+    const float hi[3][4] = {
+        {1.0f, 1.0f, 0.25f, 3.0f}, {0.5f, 0.0f, 1.0f, 3.0f}, {3.0f, 2.5f, 4.0f, 3.0f}};
     const double edges[] = {-1.0, 0.0, 0.5, 1.0, 2.0, 3.0, -0.0, 0.25};
     const double dirs[] = {0.0, -0.0, 1.0, -1.0, 0.3, -2.5};
+    const bool avx = cpu_has_avx();
     int bad = 0;
     auto check = [&](Vec3 o, Vec3 d, Interval range) {
         SlabRay r(Ray{o, d});
-        double entry[2], entry_scalar[2];
-        if (slab_hit_pair(lo, hi, r, range, entry) !=
-            slab_hit_pair_scalar(lo, hi, r, range, entry_scalar))
-            ++bad;
-        for (int k = 0; k < 2; ++k)
+        double entry[4], entry_scalar[4];
+        const int hits = slab_hit_quad(lo, hi, r, range, entry);
+        const int hits_scalar = slab_hit_pair_scalar(lo, hi, r, range, entry_scalar, 0) |
+                                slab_hit_pair_scalar(lo, hi, r, range, entry_scalar, 2) << 2;
+        if (hits != hits_scalar) ++bad;
+        for (int k = 0; k < 4; ++k)
             if (entry[k] != entry_scalar[k]) ++bad;
+#if TRACER_SLAB_AVX
+        if (!avx) return;
+        double entry_avx[4];
+        if (slab_hit_quad_avx(lo, hi, r, range, entry_avx) != hits_scalar) ++bad;
+        for (int k = 0; k < 4; ++k)
+            if (entry_avx[k] != entry_scalar[k]) ++bad;
+#endif
     };
     for (double ox : edges)
         for (double oy : edges)
@@ -477,6 +489,7 @@ int main() {
     if (vouched < 20000) ++failures, std::printf("mirror grids vouched for %d rays\n", vouched);
     if (int bad = grid_violations()) ++failures, std::printf("grids leave out hits: %d\n", bad);
     if (int bad = slab_disagreements()) ++failures, std::printf("slab tests disagree: %d\n", bad);
+    std::printf("slab tests compared: scalar, sse2%s\n", cpu_has_avx() ? ", avx" : "");
     std::printf("core smoke: %s\n", failures ? "FAILED" : "ok");
     return failures ? 1 : 0;
 }

@@ -1,9 +1,16 @@
 """The BVH finds exactly the hits of a brute-force search, and a closed mesh is watertight."""
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
+import pytest
 
 import tracer
 from harness import meshgen
+from tracer import _core
 from tracer.scene import KIND_CODE, Mesh
 
 from .conftest import scene_from
@@ -74,3 +81,40 @@ def test_rays_from_inside_at_vertices_and_edges_never_escape():
     origins = np.zeros_like(targets) + [0.01, -0.02, 0.015]
     hits = tracer.intersect(scene, origins, targets - origins)
     assert (hits.prim == 0).all(), f"{(hits.prim < 0).sum()} of {len(targets)} rays escaped"
+
+
+BOX_TEST_DIGEST = """
+import hashlib, sys
+import numpy as np
+import tracer
+from tracer import _core
+r = tracer.render(tracer.load_scene(sys.argv[1]), spp=4, threads=2)
+h = hashlib.sha256()
+for a in (r.image, r.object, r.kinds, r.shadowed, r.reflected):
+    h.update(np.ascontiguousarray(a).tobytes())
+print(_core.box_test(), h.hexdigest(), r.rays)
+"""
+
+
+def _box_test_digest(scene: Path, no_avx: bool) -> list[str]:
+    env = {k: v for k, v in os.environ.items() if k != "TRACER_NO_AVX"}
+    if no_avx:
+        env["TRACER_NO_AVX"] = "1"
+    out = subprocess.run(
+        [sys.executable, "-c", BOX_TEST_DIGEST, str(scene)],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return out.stdout.split()
+
+
+def test_avx_and_sse2_box_tests_render_the_same_bytes():
+    # Camera and shadow rays through a mesh's BVH.
+    scene = Path(__file__).parents[2] / "scenes" / "mesh-icosphere.toml"
+    if _core.box_test() != "avx":
+        pytest.skip("this CPU has no AVX: there is only one box test to run")
+    avx, sse2 = _box_test_digest(scene, False), _box_test_digest(scene, True)
+    assert (avx[0], sse2[0]) == ("avx", "sse2")
+    assert avx[1:] == sse2[1:]

@@ -180,6 +180,8 @@ NB_MODULE(_core, m) {
         .def_rw("light_scale", &Faults::light_scale);
     nb::class_<Scene>(m, "Scene");
     m.def("make_scene", &make_scene);
+    // How scenes built now test a BVH node's four boxes (Bvh::avx_available).
+    m.def("box_test", [] { return Bvh::box_test(Bvh::avx_available()); });
     m.def("intersect", &intersect_batch);
     m.def("shadow_query", [](const Scene &scene, Rows origins, Rows directions, Rows lights) {
         if (lights.shape(0) != origins.shape(0) || lights.shape(1) != 3)
@@ -202,6 +204,7 @@ NB_MODULE(_core, m) {
         d["vertices"] = s.triangles.vertices.size();
         d["bvh_nodes"] = s.bvh.node_count();
         d["bvh_bytes"] = s.bvh.bytes();
+        d["bvh_box_test"] = Bvh::box_test(s.bvh.avx());
         d["triangle_bytes"] =
             (s.triangles.vertices.size() + s.triangles.normals.size()) * sizeof(Vec3) +
             (s.triangles.indices.size() + s.triangles.group.size()) * 4;

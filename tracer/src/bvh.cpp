@@ -4,6 +4,7 @@
 #include <array>
 #include <cfloat>
 #include <cmath>
+#include <cstdlib>
 #include <numeric>
 
 #include "slab_test.h"
@@ -160,19 +161,40 @@ struct Builder {
     }
 };
 
-// Inner node `i` of the built tree and the inner nodes below it, depth first, as
-// nodes holding their children's boxes; returns the index of node i's copy.
-int flatten(const std::vector<BuildNode> &built, int i, std::vector<BvhNode> &out) {
+// Inner node `i` of the built tree, with its children's children, as one node
+// holding their boxes, then the inner nodes below them, depth first; returns the
+// index of node i's copy. `boxes` counts the slots filled.
+int flatten(const std::vector<BuildNode> &built, int i, std::vector<BvhNode> &out, size_t &boxes) {
     const int index = int(out.size());
     out.emplace_back();
+    BvhNode node{};
+    node.axis[0] = uint8_t(built[i].axis);
     const int children[2] = {i + 1, built[i].first};
-    for (int k = 0; k < 2; ++k) {
-        const BuildNode &c = built[children[k]];
-        for (int a = 0; a < 3; ++a) out[index].lo[a][k] = c.lo[a], out[index].hi[a][k] = c.hi[a];
-        out[index].count[k] = c.count;
-        out[index].child[k] = c.count > 0 ? c.first : flatten(built, children[k], out);
+    int slot_node[4] = {-1, -1, -1, -1};  // the built node in each slot
+    for (int j = 0; j < 2; ++j) {
+        const BuildNode &c = built[children[j]];
+        if (c.count > 0) {
+            slot_node[2 * j] = children[j];
+            continue;
+        }
+        node.axis[1 + j] = uint8_t(c.axis);
+        slot_node[2 * j] = children[j] + 1, slot_node[2 * j + 1] = c.first;
     }
-    out[index].axis = built[i].axis;
+    for (int k = 0; k < 4; ++k) {
+        for (int a = 0; a < 3; ++a) node.lo[a][k] = kInfinity, node.hi[a][k] = -kInfinity;
+        if (slot_node[k] < 0) continue;
+        const BuildNode &c = built[slot_node[k]];
+        for (int a = 0; a < 3; ++a) node.lo[a][k] = c.lo[a], node.hi[a][k] = c.hi[a];
+        node.count[k] = c.count;
+        node.slots |= uint8_t(1 << k);
+        ++boxes;
+    }
+    out[index] = node;
+    for (int k = 0; k < 4; ++k)
+        if (slot_node[k] >= 0)
+            out[index].child[k] = built[slot_node[k]].count > 0
+                                      ? built[slot_node[k]].first
+                                      : flatten(built, slot_node[k], out, boxes);
     return index;
 }
 
@@ -199,6 +221,8 @@ BoundingSphere bounding_sphere(const TriangleSet &tris, const BuildNode &root) {
 void Bvh::build(TriangleSet &tris) {
     nodes_.clear();
     root_count_ = 0;
+    box_count_ = 0;
+    avx_ = avx_available();
     Builder b(tris);
     // Triangles with an exactly zero cross product (collinear or repeated vertices)
     // have no plane and no normal: left out, so no ray can hit one. The watertight
@@ -232,18 +256,22 @@ void Bvh::build(TriangleSet &tris) {
     const BuildNode &root = b.nodes[0];
     for (int a = 0; a < 3; ++a)
         for (int k = 0; k < 2; ++k) root_lo_[a][k] = root.lo[a], root_hi_[a][k] = root.hi[a];
+    box_count_ = 1;
     if (root.count > 0)
         root_count_ = root.count;
     else
-        flatten(b.nodes, 0, nodes_);
+        flatten(b.nodes, 0, nodes_, box_count_);
     nodes_.shrink_to_fit();
     bound_ = bounding_sphere(tris, root);
 }
 
+namespace {
+
+// The triangles of one leaf in range; true once an any-hit query has its answer.
 template <bool kAnyHit>
-bool Bvh::test_leaf(const TriangleSet &tris, const Ray &ray, const ShearedRay &sheared, int first,
-                    int count, Interval &range, TriangleTest test, int skip_tri, int skip_kind,
-                    int &tri, bool &found) const {
+bool test_leaf(const TriangleSet &tris, const Ray &ray, const ShearedRay &sheared, int first,
+               int count, Interval &range, TriangleTest test, int skip_tri, int skip_kind, int &tri,
+               bool &found) {
     for (int i = first; i < first + count; ++i) {
         if (i == skip_tri) continue;
         if (kAnyHit && tris.groups[tris.group[i]].kind == skip_kind) continue;
@@ -260,6 +288,101 @@ bool Bvh::test_leaf(const TriangleSet &tris, const Ray &ray, const ShearedRay &s
     }
     return false;
 }
+
+// One traversal's query: what descend reads, and what it narrows and finds.
+struct Query {
+    const TriangleSet &tris;
+    const Ray &ray;
+    const SlabRay &slab;
+    const ShearedRay &sheared;
+    TriangleTest test;
+    int skip_tri, skip_kind;
+    Interval &range;
+    int &tri;
+    bool &found;
+};
+
+// The inner nodes from the root down, depth first; kAvx tests a node's four boxes
+// in one AVX register (called only from descend_avx, where the CPU has AVX).
+template <bool kAnyHit, bool kAvx>
+bool descend(const BvhNode *nodes, const Query &q) {
+    // Children whose boxes the ray meets wait on the stack with their entry
+    // distance, pushed so they come off in the binary tree's order; one is skipped
+    // once a nearer hit has been found. That is the test its box would have given
+    // then, so the leaves visited, and their order, are those of testing each box
+    // when its turn comes. They are the binary tree's: a child's float box lies in
+    // its parent's and rounding is monotone, so a ray that meets a child's box
+    // meets the parent's the binary traversal would have tested between them.
+    struct Waiting {
+        int32_t child;
+        int count;
+        double entry;
+    } stack[3 * (Bvh::kMaxDepth / 2 + 1) + 4];  // a node pops one and pushes at most three
+    int top = 0;
+    int node = 0;
+    const Ray &ray = q.ray;
+    const int backwards[3] = {ray.d.x < 0.0, ray.d.y < 0.0, ray.d.z < 0.0};
+    for (;;) {
+        // Step 1: the four children's boxes. The first child visited is not
+        // pushed: an inner one is entered, a leaf tested, at once; the others
+        // are pushed last visited first. A pair's far slot is its near slot ^ 1.
+        const BvhNode &n = nodes[node];
+        double entry[4];
+        int hits;
+#if TRACER_SLAB_AVX
+        if constexpr (kAvx)
+            hits = slab_hit_quad_avx(n.lo, n.hi, q.slab, q.range, entry);
+        else
+#endif
+            hits = slab_hit_quad(n.lo, n.hi, q.slab, q.range, entry);
+        hits &= n.slots;
+        const int first = backwards[n.axis[0]], second = 1 - first;
+        const int near_first = 2 * first + backwards[n.axis[1 + first]];
+        const int near_second = 2 * second + backwards[n.axis[1 + second]];
+        const int order[4] = {near_second ^ 1, near_second, near_first ^ 1, near_first};
+        int next = -1;
+        for (int k : order) {
+            if (!(hits & (1 << k))) continue;
+            if (next >= 0) stack[top++] = {n.child[next], n.count[next], entry[next]};
+            next = k;
+        }
+        if (next >= 0) {
+            if (n.count[next] == 0) {
+                node = n.child[next];
+                continue;
+            }
+            if (test_leaf<kAnyHit>(q.tris, ray, q.sheared, n.child[next], n.count[next], q.range,
+                                   q.test, q.skip_tri, q.skip_kind, q.tri, q.found))
+                return true;
+        }
+        // Step 2: the next waiting child still nearer than the nearest hit.
+        int child = -1;
+        for (;;) {
+            if (top == 0) return q.found;
+            const Waiting w = stack[--top];
+            if (!(w.entry <= q.range.hi * kSlabWiden)) continue;
+            if (w.count == 0) {
+                child = w.child;
+                break;
+            }
+            if (test_leaf<kAnyHit>(q.tris, ray, q.sheared, w.child, w.count, q.range, q.test,
+                                   q.skip_tri, q.skip_kind, q.tri, q.found))
+                return true;
+        }
+        node = child;
+    }
+}
+
+#if TRACER_SLAB_AVX
+// descend with every call in it inlined and compiled for AVX (VEX encodings of
+// the same scalar operations: no FMA, so the same roundings).
+template <bool kAnyHit>
+__attribute__((target("avx"), flatten)) bool descend_avx(const BvhNode *nodes, const Query &q) {
+    return descend<kAnyHit, true>(nodes, q);
+}
+#endif
+
+}  // namespace
 
 template <bool kAnyHit>
 bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, TriangleTest test,
@@ -280,50 +403,24 @@ bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, Tri
     double root_entry[2];
     if (!slab_hit_pair(root_lo_, root_hi_, slab_ray, range, root_entry)) return false;
     const ShearedRay sheared(ray);
-    // Children whose boxes the ray meets wait on the stack with their entry
-    // distance; one is skipped once a nearer hit has been found. That is the test
-    // its box would have given then, so the leaves visited, and their order, are
-    // those of testing each box when its turn comes.
-    struct Waiting {
-        int32_t child;
-        int count;
-        double entry;
-    } stack[kMaxDepth + 4];
-    int top = 0;
-    int node = 0;
-    const int backwards[3] = {ray.d.x < 0.0, ray.d.y < 0.0, ray.d.z < 0.0};
-    for (;;) {
-        // Step 1: both children's boxes; the near one (along the split axis) first.
-        const BvhNode &n = nodes_[node];
-        double entry[2];
-        const int hits = slab_hit_pair(n.lo, n.hi, slab_ray, range, entry);
-        const int near = backwards[n.axis], far = 1 - near;
-        if (hits & (1 << far)) stack[top++] = {n.child[far], n.count[far], entry[far]};
-        int child = -1;
-        if (hits & (1 << near)) {
-            if (n.count[near] == 0) {
-                node = n.child[near];
-                continue;
-            }
-            if (test_leaf<kAnyHit>(tris, ray, sheared, n.child[near], n.count[near], range, test,
-                                   skip_tri, skip_kind, tri, found))
-                return true;
-        }
-        // Step 2: the next waiting child still nearer than the nearest hit.
-        for (;;) {
-            if (top == 0) return found;
-            const Waiting w = stack[--top];
-            if (!(w.entry <= range.hi * kSlabWiden)) continue;
-            if (w.count == 0) {
-                child = w.child;
-                break;
-            }
-            if (test_leaf<kAnyHit>(tris, ray, sheared, w.child, w.count, range, test, skip_tri,
-                                   skip_kind, tri, found))
-                return true;
-        }
-        node = child;
-    }
+    const Query q{tris, ray, slab_ray, sheared, test, skip_tri, skip_kind, range, tri, found};
+#if TRACER_SLAB_AVX
+    if (avx_) return descend_avx<kAnyHit>(nodes_.data(), q);
+#endif
+    return descend<kAnyHit, false>(nodes_.data(), q);
+}
+
+bool Bvh::avx_available() {
+    const char *off = std::getenv("TRACER_NO_AVX");
+    return cpu_has_avx() && !(off && *off);
+}
+
+const char *Bvh::box_test(bool avx) {
+#if defined(__SSE2__)
+    return avx ? "avx" : "sse2";
+#else
+    return avx ? "avx" : "scalar";
+#endif
 }
 
 bool Bvh::intersect(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,

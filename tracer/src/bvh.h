@@ -1,8 +1,11 @@
-// A bounding volume hierarchy over triangles: binned SAH build (Wald 2007),
-// float bounds rounded outward, depth-first traversal near child first. Each
-// 64-byte inner node holds its two children's boxes, so one SSE2 slab test
-// checks both. Built once per scene on one thread, so it is the same whatever
-// the render's thread count.
+// A bounding volume hierarchy over triangles: binned SAH build (Wald 2007) of a
+// binary tree, float bounds rounded outward, then collapsed two levels at a time
+// into nodes of four children. Depth-first traversal visits children in the
+// binary tree's order (near child first along each split axis), so a ray meets
+// its leaves in the order the binary tree would give, with the inner boxes
+// between them left out. Each 128-byte node holds its children's boxes, which one
+// AVX slab test checks (two SSE2 ones where the CPU lacks AVX). Built once per
+// scene on one thread, so it is the same whatever the render's thread count.
 #pragma once
 
 #include <cstdint>
@@ -13,16 +16,20 @@
 
 namespace tracer {
 
-// An inner node: its two children's bounds, axis by axis so one register holds
-// one slab of both, and what each child is (an inner node or a leaf).
+// An inner node: a binary node and its children's children. Slots 2j and 2j+1
+// hold the children of binary child j, or that child alone in slot 2j where it
+// is a leaf (slot 2j+1 then empty). Bounds are axis by axis so one register
+// holds one slab of two children.
 struct alignas(64) BvhNode {
-    float lo[3][2], hi[3][2];  // [axis][child], rounded outward from the double vertices
-    int32_t child[2];          // inner child: its node index; leaf: its first triangle
-    uint16_t count[2];         // leaf: triangles in it (> 0); inner child: 0
-    uint16_t axis;             // the split axis: child 1 comes first where the ray runs down it
-    uint16_t unused = 0;
+    float lo[3][4], hi[3][4];  // [axis][slot], rounded outward from the double vertices
+    int32_t child[4];          // inner child: its node index; leaf: its first triangle
+    uint16_t count[4];         // leaf: triangles in it (> 0); inner child: 0
+    // Split axes of the binary node (0) and of its children (1, 2): the second
+    // of two children comes first where the ray runs down the axis.
+    uint8_t axis[3];
+    uint8_t slots;  // bit k: slot k holds a child
 };
-static_assert(sizeof(BvhNode) == 64, "nodes stay one cache line");
+static_assert(sizeof(BvhNode) == 128, "nodes stay two cache lines");
 
 // kWatertight: Woop, Benthin and Wald (2013) in double, the default.
 // kTutorial: Moller and Trumbore (1997) in single precision, as the tutorial.
@@ -51,9 +58,15 @@ class Bvh {
     bool occluded(const TriangleSet &tris, const Ray &ray, Interval range, TriangleTest test,
                   int skip_tri, int skip_kind, int32_t *last = nullptr) const;
 
-    size_t node_count() const {  // boxes: each inner node's two and the root's
-        return nodes_.empty() ? (root_count_ > 0) : 2 * nodes_.size() + 1;
-    }
+    // Whether build() will test a node's four boxes in one AVX register: where the
+    // CPU has AVX and the environment does not set TRACER_NO_AVX. Else they are
+    // tested as two SSE2 pairs (plain C++ off x86); the same hits either way.
+    static bool avx_available();
+    bool avx() const { return avx_; }  // this tree's choice
+    // The box test's name, with AVX or without: "avx", "sse2" or "scalar".
+    static const char *box_test(bool avx);
+
+    size_t node_count() const { return box_count_; }  // boxes: the root's and each slot's
     size_t bytes() const { return nodes_.size() * sizeof(BvhNode); }
     const BoundingSphere &bound() const { return bound_; }  // of every triangle
 
@@ -62,16 +75,12 @@ class Bvh {
     bool traverse(const TriangleSet &tris, const Ray &ray, Interval &range, TriangleTest test,
                   int skip_tri, int skip_kind, int &tri) const;
 
-    // The triangles of one leaf in range; true once an any-hit query has its answer.
-    template <bool kAnyHit>
-    bool test_leaf(const TriangleSet &tris, const Ray &ray, const ShearedRay &sheared, int first,
-                   int count, Interval &range, TriangleTest test, int skip_tri, int skip_kind,
-                   int &tri, bool &found) const;
-
     std::vector<BvhNode> nodes_;                     // empty when the root is a leaf
     float root_lo_[3][2] = {}, root_hi_[3][2] = {};  // the root's box, in both lanes
     int root_count_ = 0;    // triangles in the root when it is a leaf, else 0
+    size_t box_count_ = 0;  // the root's box and one per filled slot
     BoundingSphere bound_;  // around every triangle: most rays miss a small mesh outright
+    bool avx_ = false;      // the nodes' boxes tested in one AVX register
 };
 
 }  // namespace tracer
