@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bitset>
 #include <cfloat>
 #include <cmath>
 #include <cstdlib>
@@ -163,8 +164,8 @@ struct Builder {
 
 // Inner node `i` of the built tree, with its children's children, as one node
 // holding their boxes, then the inner nodes below them, depth first; returns the
-// index of node i's copy. `boxes` counts the slots filled.
-int flatten(const std::vector<BuildNode> &built, int i, std::vector<BvhNode> &out, size_t &boxes) {
+// index of node i's copy.
+int flatten(const std::vector<BuildNode> &built, int i, std::vector<BvhNode> &out) {
     const int index = int(out.size());
     out.emplace_back();
     BvhNode node{};
@@ -187,14 +188,12 @@ int flatten(const std::vector<BuildNode> &built, int i, std::vector<BvhNode> &ou
         for (int a = 0; a < 3; ++a) node.lo[a][k] = c.lo[a], node.hi[a][k] = c.hi[a];
         node.count[k] = c.count;
         node.slots |= uint8_t(1 << k);
-        ++boxes;
     }
     out[index] = node;
     for (int k = 0; k < 4; ++k)
         if (slot_node[k] >= 0)
-            out[index].child[k] = built[slot_node[k]].count > 0
-                                      ? built[slot_node[k]].first
-                                      : flatten(built, slot_node[k], out, boxes);
+            out[index].child[k] = built[slot_node[k]].count > 0 ? built[slot_node[k]].first
+                                                                : flatten(built, slot_node[k], out);
     return index;
 }
 
@@ -221,7 +220,6 @@ BoundingSphere bounding_sphere(const TriangleSet &tris, const BuildNode &root) {
 void Bvh::build(TriangleSet &tris) {
     nodes_.clear();
     root_count_ = 0;
-    box_count_ = 0;
     avx_ = avx_available();
     Builder b(tris);
     // Triangles with an exactly zero cross product (collinear or repeated vertices)
@@ -256,11 +254,10 @@ void Bvh::build(TriangleSet &tris) {
     const BuildNode &root = b.nodes[0];
     for (int a = 0; a < 3; ++a)
         for (int k = 0; k < 2; ++k) root_lo_[a][k] = root.lo[a], root_hi_[a][k] = root.hi[a];
-    box_count_ = 1;
     if (root.count > 0)
         root_count_ = root.count;
     else
-        flatten(b.nodes, 0, nodes_, box_count_);
+        flatten(b.nodes, 0, nodes_);
     nodes_.shrink_to_fit();
     bound_ = bounding_sphere(tris, root);
 }
@@ -408,6 +405,13 @@ bool Bvh::traverse(const TriangleSet &tris, const Ray &ray, Interval &range, Tri
     if (avx_) return descend_avx<kAnyHit>(nodes_.data(), q);
 #endif
     return descend<kAnyHit, false>(nodes_.data(), q);
+}
+
+size_t Bvh::node_count() const {
+    if (nodes_.empty()) return root_count_ > 0;
+    size_t boxes = 1;  // the root's
+    for (const BvhNode &n : nodes_) boxes += std::bitset<4>(n.slots).count();
+    return boxes;
 }
 
 bool Bvh::avx_available() {

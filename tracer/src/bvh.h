@@ -66,7 +66,7 @@ class Bvh {
     // The box test's name, with AVX or without: "avx", "sse2" or "scalar".
     static const char *box_test(bool avx);
 
-    size_t node_count() const { return box_count_; }  // boxes: the root's and each slot's
+    size_t node_count() const;  // boxes: the root's and each filled slot's
     size_t bytes() const { return nodes_.size() * sizeof(BvhNode); }
     const BoundingSphere &bound() const { return bound_; }  // of every triangle
 
@@ -78,7 +78,6 @@ class Bvh {
     std::vector<BvhNode> nodes_;                     // empty when the root is a leaf
     float root_lo_[3][2] = {}, root_hi_[3][2] = {};  // the root's box, in both lanes
     int root_count_ = 0;    // triangles in the root when it is a leaf, else 0
-    size_t box_count_ = 0;  // the root's box and one per filled slot
     BoundingSphere bound_;  // around every triangle: most rays miss a small mesh outright
     bool avx_ = false;      // the nodes' boxes tested in one AVX register
 };
