@@ -13,7 +13,9 @@ $(SETUP_STAMP): pyproject.toml CMakeLists.txt
 	@if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
 	  missing=$$(for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
 	  if [ -n "$$missing" ]; then \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	    echo "apt-get: installing" $$missing "(waits up to 300 s for a held dpkg lock)"; \
+	    apt-get -o DPkg::Lock::Timeout=300 update -qq && DEBIAN_FRONTEND=noninteractive \
+	      apt-get -o DPkg::Lock::Timeout=300 install -y -qq $$missing >/dev/null; \
 	  fi; \
 	fi
 	$(PYTHON) -m pip install -q --upgrade pip
@@ -60,6 +62,7 @@ lint: setup
 	$(PYTHON) -m ruff check .
 	$(PYTHON) -m ruff format --check .
 	clang-format --dry-run --Werror tracer/src/*.h tracer/src/*.cpp
+	bash .ci/check-subjects
 
 format:
 	$(PYTHON) -m ruff format .
