@@ -12,6 +12,11 @@ Ctrl-C reaches it at once and is re-raised there, and the worker stops before
 its next pass. The pass under way is abandoned, not waited for; a process that
 exits while one runs must leave with `os._exit` (`pass_in_flight` says when),
 since tearing Dr.Jit down under a running kernel crashes.
+
+A time budget (`timeout`, or `time_budget` around callers such as the cache)
+stops the passes the same way, but waits for the pass under way to end before
+raising `RenderTimeout`: the process goes on (the next scene of a suite), and a
+second render must not start beside an abandoned kernel.
 """
 
 from __future__ import annotations
@@ -19,7 +24,9 @@ from __future__ import annotations
 import math
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 
 import drjit as dr
@@ -29,6 +36,7 @@ import numpy as np
 from reference.convert import load_scene_dict, scene_to_dict
 from reference.integrator import mask_channel_names, register
 from reference.variant import choose_variant
+from tracer.render import RenderTimeout
 from tracer.scene import KIND_CODE, PRIMITIVE_KINDS, Scene
 
 # Most samples per pixel in one pass: a pass is one JIT kernel launch, and
@@ -45,6 +53,8 @@ MASK_THRESHOLD = 0.0
 _WAIT_SLICE = 0.05
 # One event per worker whose passes still run (abandoned or not), set when they end.
 _in_flight: set[threading.Event] = set()
+# The budget that `time_budget` sets: (deadline on time.monotonic(), budget in seconds).
+_budget: ContextVar[tuple[float, float] | None] = ContextVar("reference_budget", default=None)
 
 
 @dataclass(frozen=True, eq=False)
@@ -148,8 +158,31 @@ def _timed_passes(mi_scene, seed: int, count: int, per_pass: int, stop: threadin
     return {"mean": mean, "seconds": seconds, "compile": _compile_seconds(history) if jit else None}
 
 
-def _on_worker(work: Callable[[threading.Event], dict]) -> dict:
-    """Run `work(stop)` on a daemon thread; wait for it where a Ctrl-C can land."""
+@contextmanager
+def time_budget(seconds: float | None) -> Iterator[None]:
+    """Reference renders inside the block stop with `RenderTimeout` `seconds` from now."""
+    token = _budget.set(None if seconds is None else (time.monotonic() + seconds, seconds))
+    try:
+        yield
+    finally:
+        _budget.reset(token)
+
+
+def _deadline(timeout: float | None) -> tuple[float, float] | None:
+    """The sooner of `timeout` from now and the enclosing `time_budget`'s deadline."""
+    outer = _budget.get()
+    own = None if timeout is None else (time.monotonic() + timeout, timeout)
+    return min((b for b in (outer, own) if b is not None), default=None)
+
+
+def _on_worker(
+    work: Callable[[threading.Event], dict], deadline: tuple[float, float] | None = None
+) -> dict:
+    """Run `work(stop)` on a daemon thread; wait for it where a Ctrl-C can land.
+
+    Past `deadline` (monotonic time, budget) the worker is told to stop, its pass
+    under way is waited for, and `RenderTimeout` is raised.
+    """
     stop, done, outcome = threading.Event(), threading.Event(), {}
 
     def body() -> None:
@@ -166,7 +199,11 @@ def _on_worker(work: Callable[[threading.Event], dict]) -> dict:
     threading.Thread(target=body, name="mitsuba-passes", daemon=True).start()
     try:
         while not done.wait(_WAIT_SLICE):
-            pass
+            if deadline is not None and time.monotonic() > deadline[0]:
+                stop.set()
+                while not done.wait(_WAIT_SLICE):
+                    pass
+                raise RenderTimeout(deadline[1])
     except BaseException:
         stop.set()
         raise
@@ -193,6 +230,7 @@ def render_reference(
     seed: int = 0,
     sampler: str = "stratified",
     variant: str | None = None,
+    timeout: float | None = None,
 ) -> ReferenceRender:
     """Render `scene` with Mitsuba's Whitted integrator; image and masks.
 
@@ -208,6 +246,9 @@ def render_reference(
         `stratified`, `independent` or `multijitter`.
     variant
         A Mitsuba variant; default `choose_variant()`'s choice.
+    timeout
+        Wall-clock budget in seconds (with any enclosing `time_budget`, the sooner):
+        past it the passes stop and `RenderTimeout` is raised.
 
     Examples
     --------
@@ -215,13 +256,17 @@ def render_reference(
     >>> ref.image.shape == (scene.camera.height, scene.camera.width, 3)  # doctest: +SKIP
     True
     """
+    deadline = _deadline(timeout)
     variant = choose_variant(variant)
     register()
     spp = int(spp or scene.render.spp)
     cam = scene.camera
     per_pass = pass_spp(spp, cam.width * cam.height, sampler)
     mi_scene = load_scene_dict(scene_to_dict(scene, per_pass, seed, sampler))
-    timed = _on_worker(lambda stop: _timed_passes(mi_scene, seed, spp // per_pass, per_pass, stop))
+    timed = _on_worker(
+        lambda stop: _timed_passes(mi_scene, seed, spp // per_pass, per_pass, stop),
+        deadline,
+    )
     mean = timed["mean"]
     channels = mean[..., 3:]
     if channels.shape[-1] != len(mask_channel_names(len(scene.lights))):

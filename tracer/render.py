@@ -24,6 +24,14 @@ MAX_SEED = 2**53 - 1
 DECISIONS = ("full", "kept", "verified", "soft-edge", "refined")
 
 
+class RenderTimeout(TimeoutError):
+    """A render ran past its wall-clock budget and was cancelled (nothing was kept)."""
+
+    def __init__(self, budget: float) -> None:
+        super().__init__(f"the render ran past its time budget of {budget:g} s")
+        self.budget = budget
+
+
 @dataclass(frozen=True, eq=False)
 class RenderResult:
     """An image and what each pixel saw.
@@ -84,6 +92,7 @@ def render(
     adaptive: bool = False,
     specialise: bool | Collection[str] = True,
     dispatch: str = "kind",
+    timeout: float | None = None,
 ) -> RenderResult:
     """Render `scene` with the tracer.
 
@@ -102,8 +111,11 @@ def render(
         names allowed (`tracer.plan.SPECIALISATIONS`); less only to measure it.
     dispatch : "kind" (default) or "virtual": intersection through virtual calls on
         one object per primitive, the same image, only to measure what it costs.
+    timeout : wall-clock budget in seconds; past it the render is cancelled (within
+        one pixel, as for an interruption) and `RenderTimeout` is raised.
 
-    A KeyboardInterrupt stops the workers within one pixel and is re-raised.
+    A KeyboardInterrupt (or any exception raised in the waiting thread, such as a
+    signal handler's) stops the workers within one pixel and is re-raised.
 
     Examples
     --------
@@ -112,6 +124,8 @@ def render(
     (240, 320, 3)
     """
     spp = _check_arguments(scene, spp, seed, threads)
+    if timeout is not None and not timeout > 0:
+        raise ValueError(f"timeout must be a positive number of seconds, got {timeout!r}")
     faults = tuple(faults)
     core = build_core_scene(
         scene,
@@ -125,9 +139,12 @@ def render(
     )
     job = _core.RenderJob(core, threads or 0)
     start = time.perf_counter()
+    deadline = math.inf if timeout is None else start + timeout
     job.start()
     try:
         while not job.wait(_POLL_SECONDS):
+            if time.perf_counter() > deadline:
+                raise RenderTimeout(timeout)
             if progress:
                 progress(job.progress())
     except BaseException:
