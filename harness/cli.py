@@ -1,6 +1,12 @@
-"""The `tracer` command: parses, dispatches, and turns user errors into one line.
+"""The `tracer` command: parses, dispatches, and turns errors and stops into exit statuses.
 
-Exit status: 0 success; 1 a gate failed; 2 bad input or usage; 130 interrupted.
+Exit status: 0 success; 1 a gate failed; 2 bad input or usage; 3 an internal error
+(a bug of ours); 124 a render ran past its `--timeout`; 130 interrupted (SIGINT);
+128 + N ended by signal N (143 SIGTERM, 129 SIGHUP). A run over many scenes exits
+with the highest of 130 > 3 > 1 > 0.
+
+Only light modules are imported here: numpy, the core and Mitsuba are imported
+inside `main`'s handlers, so a Ctrl-C during their import ends as any other.
 """
 
 from __future__ import annotations
@@ -8,13 +14,15 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import traceback
 from collections.abc import Sequence
 
-import tracer
+from .errors import BadInputs, Terminated, UsageError, terminations_raise
 
-from .errors import UsageError
-
-EXIT_OK, EXIT_GATE_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_OK, EXIT_GATE_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR = 0, 1, 2, 3
+# As GNU timeout(1): the work was stopped at the budget its caller gave it.
+EXIT_TIMEOUT = 124
+EXIT_INTERRUPTED = 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -37,6 +45,13 @@ def _add_render(sub) -> None:
     p.add_argument("--adaptive", action="store_true", help="full spp only at edges (tracer)")
     p.add_argument("--numerics", default="robust", help="robust (default) or a textbook mode")
     p.add_argument("--explain", action="store_true", help="say what the renderer chose, and why")
+    p.add_argument(
+        "--timeout",
+        type=float,
+        metavar="S",
+        help="wall-clock budget of the render in seconds (default none): past it the render"
+        f" stops, nothing is written, and the exit status is {EXIT_TIMEOUT}",
+    )
 
 
 def _add_validate(sub) -> None:
@@ -53,7 +68,15 @@ def _add_compare(sub) -> None:
 
 
 def _add_conform(sub) -> None:
-    p = sub.add_parser("conform", help="the conformance suite: tracer against Mitsuba")
+    from .conform import SCENE_TIMEOUT_SECONDS
+
+    p = sub.add_parser(
+        "conform",
+        help="the conformance suite: tracer against Mitsuba",
+        description="Exit status: the highest of 130 (interrupted) > 3 (a scene's internal"
+        " error or timeout) > 1 (a gate failed) > 0; 2 when a scene is refused (all are checked"
+        " before any renders).",
+    )
     p.add_argument("scenes", nargs="*", help="scene files or folders (default: scenes/)")
     p.add_argument("--feature", help="only the scenes that declare this feature")
     p.add_argument("-j", "--jobs", type=int, default=1, help="scenes rendered at once")
@@ -71,6 +94,14 @@ def _add_conform(sub) -> None:
         default=[],
         metavar="FAULT",
         help="testing aid: break the tracer on purpose (see tracer.faults)",
+    )
+    p.add_argument(
+        "--scene-timeout",
+        type=float,
+        default=SCENE_TIMEOUT_SECONDS,
+        metavar="S",
+        help=f"wall-clock budget of each scene, both renders (default {SCENE_TIMEOUT_SECONDS:g} s):"
+        " a scene past it is recorded as an ERROR (exit status 3) and the others go on",
     )
 
 
@@ -90,8 +121,15 @@ def _add_export(sub) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="tracer", description=__doc__.splitlines()[0])
+    import tracer
+
+    parser = _Parser(prog="tracer", description=__doc__.split("\n\n")[1])
     parser.add_argument("--version", action="version", version=f"tracer {tracer.__version__}")
+    parser.add_argument(
+        "--debug",
+        action="store_true",
+        help="on an internal error (exit status 3) print the traceback too (before the command)",
+    )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     _add_render(sub)
     _add_validate(sub)
@@ -118,6 +156,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             adaptive=args.adaptive,
             numerics=args.numerics,
             explain=args.explain,
+            timeout=args.timeout,
         )
         return EXIT_OK
     if args.command == "validate":
@@ -130,6 +169,8 @@ def _dispatch(args: argparse.Namespace) -> int:
 
         return EXIT_OK if compare(args.a, args.b, args.exposure) else EXIT_GATE_FAILED
     if args.command == "conform":
+        import tracer
+
         from .commands.conform import run_conform
 
         for fault in args.plant_fault:
@@ -146,8 +187,10 @@ def _dispatch(args: argparse.Namespace) -> int:
             variant=args.variant,
             json_path=args.json,
             allow_outside=args.allow_outside,
+            scene_timeout=args.scene_timeout,
+            debug=args.debug,
         )
-        return EXIT_OK if suite.passed else EXIT_GATE_FAILED
+        return _suite_status(suite)
     if args.command == "bench":
         from .bench import SPPS
         from .commands.bench import run_bench
@@ -162,38 +205,94 @@ def _dispatch(args: argparse.Namespace) -> int:
     raise UsageError(f"unknown command {args.command}")
 
 
+def _suite_status(suite) -> int:
+    """A run over many scenes: 3 when a scene hit an error, else 1 when a gate failed."""
+    if suite.errors:
+        return EXIT_INTERNAL_ERROR
+    return EXIT_OK if suite.passed else EXIT_GATE_FAILED
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the exit status."""
-    args = build_parser().parse_args(argv)
-    try:
-        return _dispatch(args)
-    except (tracer.SceneError, UsageError) as err:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command, debug = "tracer", False
+    with terminations_raise():
+        try:
+            args = build_parser().parse_args(argv)
+            command, debug = args.command, args.debug
+            return _dispatch(args)
+        except (KeyboardInterrupt, Terminated) as stop:
+            return _stopped(stop)
+        except Exception as err:  # every other failure is a bug of ours (exit status 3)
+            return _failed(err, command, debug)
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split()) or "(no message)"
+
+
+def _failed(err: Exception, command: str, debug: bool) -> int:
+    """The exit status of an error: one line on stderr per refused input, or per bug."""
+    if isinstance(err, BadInputs):
+        for e in err.errors:
+            print(f"tracer: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    if _user_error(err):
         print(f"tracer: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
+    if _is_timeout(err):
+        print(f"tracer: stopped: {err} (--timeout); nothing written", file=sys.stderr)
+        return _leave_if_a_pass_runs(EXIT_TIMEOUT)
+    if debug:
+        traceback.print_exception(err, file=sys.stderr)
+    print(
+        f"tracer: internal error in {command}: {type(err).__name__}: {_one_line(err)}"
+        " (please report; rerun with --debug for the traceback)",
+        file=sys.stderr,
+    )
+    return _leave_if_a_pass_runs(EXIT_INTERNAL_ERROR)
+
+
+def _stopped(stop: BaseException) -> int:
+    """Ctrl-C or a termination signal: say so, remove temporaries, 130 or 128 + N."""
+    if isinstance(stop, Terminated):
+        print(f"tracer: terminated ({stop})", file=sys.stderr)
+        status = stop.exit_status
+    else:
         print("tracer: interrupted", file=sys.stderr)
-        _leave_if_a_pass_runs()
-        return EXIT_INTERRUPTED
-    except RuntimeError as err:
-        if not _reference_unavailable(err):
-            raise
-        print(f"tracer: error: {err}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        status = EXIT_INTERRUPTED
+    atomic = sys.modules.get("tracer.atomic")
+    remove = getattr(atomic, "remove_live_temporaries", None)
+    if remove is not None:
+        remove()
+    return _leave_if_a_pass_runs(status)
 
 
-def _leave_if_a_pass_runs() -> None:
+def _leave_if_a_pass_runs(status: int) -> int:
     """Exit at once when an abandoned Mitsuba pass still runs (see `reference.render`)."""
     render = sys.modules.get("reference.render")
     if render is not None and render.pass_in_flight():
         sys.stdout.flush()
         sys.stderr.flush()
-        os._exit(EXIT_INTERRUPTED)
+        os._exit(status)
+    return status
 
 
-def _reference_unavailable(err: BaseException) -> bool:
-    """Whether `err` says Mitsuba cannot run here (without importing Mitsuba to ask)."""
+def _user_error(err: BaseException) -> bool:
+    """Bad input, bad usage, or Mitsuba unable to run here (all exit status 2).
+
+    Asked of the loaded modules only: an error during their import is no user error.
+    """
+    errors = sys.modules.get("tracer.errors")
+    if isinstance(err, UsageError) or (errors and isinstance(err, errors.SceneError)):
+        return True
     variant = sys.modules.get("reference.variant")
     return variant is not None and isinstance(err, variant.ReferenceUnavailable)
+
+
+def _is_timeout(err: BaseException) -> bool:
+    render = sys.modules.get("tracer.render")
+    return render is not None and isinstance(err, render.RenderTimeout)
 
 
 if __name__ == "__main__":

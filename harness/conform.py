@@ -19,6 +19,7 @@ import numpy as np
 
 import tracer
 
+from .errors import BadInputs
 from .feature_masks import feature_mask, has_own_mask
 from .gates import Limits, limits_for
 from .metrics import CLIP_WARNING_FRACTION, ComparisonMaps, Metrics, compare_images
@@ -31,6 +32,12 @@ from .metrics import CLIP_WARNING_FRACTION, ComparisonMaps, Metrics, compare_ima
 REFERENCE_SPP = 1024
 # The suite's seed for the tracer; the reference uses its own fixed seed.
 SUITE_SEED = 0
+# Wall-clock budget of one scene (both renders and the comparison), past which
+# it is recorded as an error and the suite goes on. The slowest suite scene,
+# 320x240 with an uncached 1024-spp reference, takes about 40 s on 2 cores (16
+# passes of 2.5 s); ten minutes leaves 15 times that for -j contention and slow
+# CI machines, yet ends a scene that hangs (or one at the limits, hours long).
+SCENE_TIMEOUT_SECONDS = 600.0
 
 
 @dataclass(frozen=True)
@@ -67,6 +74,8 @@ class SceneResult:
     reference_spp: int
     faults: tuple[str, ...] = ()
     images: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+    # Why the scene could not be judged (an internal error or its time budget); None if judged.
+    error: str | None = None
 
     @property
     def failed_features(self) -> list[str]:
@@ -110,16 +119,29 @@ def conform_scene(
     variant: str | None = None,
     keep_images: bool = False,
     adaptive: bool = False,
+    timeout: float | None = None,
 ) -> SceneResult:
     """Render `scene` with both renderers and judge it against its gates; `adaptive`
-    renders the tracer's image in its adaptive mode, judged by the same gates."""
+    renders the tracer's image in its adaptive mode, judged by the same gates.
+
+    Both renders together stop at `timeout` seconds with `tracer.render.RenderTimeout`.
+    """
     from reference import cached_reference
+    from reference.render import time_budget
 
     faults = tuple(faults)
-    result = tracer.render(scene, spp=spp, seed=SUITE_SEED, faults=faults, adaptive=adaptive)
-    ref = cached_reference(
-        scene, spp=max(reference_spp, spp or scene.render.spp), variant=variant, refresh=refresh
+    start = time.monotonic()
+    result = tracer.render(
+        scene, spp=spp, seed=SUITE_SEED, faults=faults, adaptive=adaptive, timeout=timeout
     )
+    left = None if timeout is None else max(timeout - (time.monotonic() - start), 1e-3)
+    with time_budget(left):
+        ref = cached_reference(
+            scene,
+            spp=max(reference_spp, spp or scene.render.spp),
+            variant=variant,
+            refresh=refresh,
+        )
     exposure = scene.gate.exposure
     maps = compare_images(result.image, ref.image, exposure)
     limits = limits_for(scene.gate)
@@ -160,6 +182,46 @@ def conform_scene(
     )
 
 
+def error_result(
+    scene: tracer.Scene, reason: str, faults: Iterable[str] = (), keep_images: bool = False
+) -> SceneResult:
+    """The result of a scene that could not be judged: failed, with `reason` as its error.
+
+    With `keep_images`, black images and empty maps of the scene's size stand in for
+    the renders, so a report shows the scene and its reason like any other.
+    """
+    nan = float("nan")
+    images = {}
+    if keep_images:
+        h, w = scene.camera.height, scene.camera.width
+        black = np.zeros((h, w, 3), dtype=np.float32)
+        images = {"tracer": black, "reference": black}
+        images |= {m: np.zeros((h, w), dtype=np.float32) for m in ("delta_e", "ssim")}
+    return SceneResult(
+        path=str(scene.path),
+        title=scene.info.title,
+        description=scene.info.description,
+        features=scene.info.features,
+        passed=False,
+        limits=limits_for(scene.gate),
+        exposure=scene.gate.exposure,
+        overall=Metrics(0, nan, nan, nan, nan),
+        verdicts={},
+        failures=(f"error: {reason}",),
+        warnings=(),
+        tracer_seconds=nan,
+        reference_seconds=nan,
+        reference_cached=False,
+        reference_variant="",
+        mitsuba_version="",
+        spp=scene.render.spp,
+        reference_spp=0,
+        faults=tuple(faults),
+        images=images,
+        error=reason,
+    )
+
+
 @dataclass(eq=False)
 class SuiteResult:
     scenes: list[SceneResult]
@@ -169,6 +231,11 @@ class SuiteResult:
     @property
     def passed(self) -> bool:
         return all(s.passed for s in self.scenes)
+
+    @property
+    def errors(self) -> list[SceneResult]:
+        """The scenes that could not be judged (an internal error or a timeout)."""
+        return [s for s in self.scenes if s.error is not None]
 
     def feature_verdicts(self) -> dict[str, dict]:
         """Per feature: passed (every scene that declares it passes it) and its scenes."""
@@ -184,11 +251,21 @@ class SuiteResult:
 def select_scenes(
     paths: Sequence[str | Path], feature: str | None = None, allow_outside: bool = False
 ) -> list[tracer.Scene]:
-    """Load the scenes (a folder stands for its *.toml) and keep those declaring `feature`."""
+    """Load the scenes (a folder stands for its *.toml) and keep those declaring `feature`.
+
+    Every file is loaded before any error is raised: `BadInputs` lists each refused one.
+    """
     files: list[Path] = []
     for p in map(Path, paths):
         files += sorted(p.glob("*.toml")) if p.is_dir() else [p]
-    scenes = [tracer.load_scene(f, allow_outside=allow_outside) for f in files]
+    scenes, refused = [], []
+    for f in files:
+        try:
+            scenes.append(tracer.load_scene(f, allow_outside=allow_outside))
+        except tracer.SceneError as err:
+            refused.append(err)
+    if refused:
+        raise BadInputs(refused)
     if feature is not None:
         if feature not in tracer.FEATURES:
             raise ValueError(f"--feature: unknown feature '{feature}'")

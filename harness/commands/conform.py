@@ -2,23 +2,41 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+import os
+import sys
+import time
+from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
 from pathlib import Path
+from traceback import format_exc
 
 import tracer
+from tracer.render import RenderTimeout
 
-from ..conform import SceneResult, SuiteResult, conform_scene, select_scenes
-from ..errors import UsageError
+from ..conform import (
+    SCENE_TIMEOUT_SECONDS,
+    SceneResult,
+    SuiteResult,
+    conform_scene,
+    error_result,
+    select_scenes,
+)
+from ..errors import BadInputs, UsageError
 from ..results import conform_record, write_json
+from ..workers import run_in_worker, start_worker, stop_workers
 
 DEFAULT_SCENES = Path(__file__).resolve().parents[2] / "scenes"
 
 
 def _row(s: SceneResult) -> str:
+    name = Path(s.path).stem
+    if s.error is not None:
+        return f"ERROR {name:28.28s} {s.error}"
     o = s.overall
     marks = " ".join(("+" if v.passed else "-") + f for f, v in s.verdicts.items())
-    name = Path(s.path).stem
     verdict = "PASS" if s.passed else "FAIL"
     return (
         f"{verdict}  {name:28.28s} SSIM {o.ssim:.5f}  dE mean {o.delta_e_mean:.4f}"
@@ -35,16 +53,72 @@ def _print_summary(suite: SuiteResult) -> None:
         print(f"\n{s.path}:")
         for line in s.failures:
             print(f"  {line}")
-    n = len(suite.scenes)
-    print(f"\n{n - len(failed)} passed, {len(failed)} failed ({suite.seconds:.1f} s)")
+    n, errors = len(suite.scenes), len(suite.errors)
+    counts = f"{n - len(failed)} passed, {len(failed) - errors} failed"
+    counts += f", {errors} could not be judged (ERROR)" if errors else ""
+    print(f"\n{counts} ({suite.seconds:.1f} s)")
     if suite.faults:
         print(f"planted faults: {', '.join(suite.faults)} (a testing aid, not a real run)")
 
 
-def _run_one(args: tuple) -> SceneResult:
-    path, faults, refresh, variant, keep, allow_outside = args
-    scene = tracer.load_scene(path, allow_outside=allow_outside)
-    return conform_scene(scene, faults=faults, refresh=refresh, variant=variant, keep_images=keep)
+@dataclass(frozen=True)
+class SceneFailure:
+    """Why a scene could not be judged, and where it failed (None for a timeout)."""
+
+    reason: str
+    traceback: str | None = None
+
+
+Task = tuple  # (path, faults, refresh, variant, keep_images, allow_outside, timeout)
+
+
+def _judge(task: Task) -> SceneResult | SceneFailure:
+    """Conform one scene; an internal error or its time budget comes back as a SceneFailure."""
+    path, faults, refresh, variant, keep, allow_outside, timeout = task
+    try:
+        scene = tracer.load_scene(path, allow_outside=allow_outside)
+        return conform_scene(
+            scene,
+            faults=faults,
+            refresh=refresh,
+            variant=variant,
+            keep_images=keep,
+            timeout=timeout,
+        )
+    except RenderTimeout:
+        return SceneFailure(f"ran past its time budget of {timeout:g} s (--scene-timeout)")
+    except Exception as err:  # a bug of ours: recorded, and the suite goes on
+        message = " ".join(str(err).split())
+        return SceneFailure(f"internal error: {type(err).__name__}: {message}", format_exc())
+
+
+def _run_serial(tasks: list[Task], on_outcome: Callable) -> None:
+    for t in tasks:
+        on_outcome(_judge(t))
+
+
+def _run_parallel(tasks: list[Task], jobs: int, on_outcome: Callable) -> None:
+    """`jobs` spawned workers; on any exception or stop here they are stopped too."""
+    import multiprocessing
+
+    pool = ProcessPoolExecutor(
+        max_workers=jobs,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=start_worker,
+        initargs=(os.getpid(),),
+    )
+    try:
+        futures = [pool.submit(run_in_worker, _judge, t) for t in tasks]
+        for f in futures:
+            try:
+                outcome = f.result()
+            except BrokenProcessPool:
+                outcome = SceneFailure("internal error: its worker process ended abruptly")
+            on_outcome(outcome)
+    except BaseException:
+        stop_workers(pool)
+        raise
+    pool.shutdown()
 
 
 def run_conform(
@@ -58,34 +132,49 @@ def run_conform(
     variant: str | None = None,
     json_path: str | Path | None = None,
     allow_outside: bool = False,
+    scene_timeout: float | None = SCENE_TIMEOUT_SECONDS,
+    debug: bool = False,
 ) -> SuiteResult:
-    """Run the suite over `scenes` (default: scenes/), print the table, write results."""
-    import time
+    """Run the suite over `scenes` (default: scenes/), print the table, write results.
 
+    Every scene is loaded first (`BadInputs` names each refused one, nothing renders).
+    A scene that fails with an internal error or runs past `scene_timeout` seconds is
+    recorded as an error (`SceneResult.error`) and the others go on; with `debug`,
+    the error's traceback is printed.
+    """
+    if jobs < 1:
+        raise UsageError(f"-j: expected at least 1, got {jobs}")
+    if scene_timeout is not None and not (math.isfinite(scene_timeout) and scene_timeout > 0):
+        raise UsageError(f"--scene-timeout: expected a positive number, got {scene_timeout:g}")
     try:
         selected = select_scenes(scenes or [DEFAULT_SCENES], feature, allow_outside)
+    except BadInputs:
+        raise
     except ValueError as err:
         raise UsageError(str(err)) from None
     if not selected:
         raise UsageError("no scenes selected")
-    if jobs < 1:
-        raise UsageError(f"-j: expected at least 1, got {jobs}")
     keep = report is not None
-    tasks = [(s.path, tuple(faults), refresh, variant, keep, allow_outside) for s in selected]
+    tasks = [
+        (s.path, tuple(faults), refresh, variant, keep, allow_outside, scene_timeout)
+        for s in selected
+    ]
     start = time.perf_counter()
     results: list[SceneResult] = []
-    if jobs == 1:
-        for t in tasks:
-            results.append(_run_one(t))
-            print(_row(results[-1]), flush=True)
-    else:
-        import multiprocessing
 
-        ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-            for r in pool.map(_run_one, tasks):
-                results.append(r)
-                print(_row(r), flush=True)
+    def on_outcome(outcome: SceneResult | SceneFailure) -> None:
+        if isinstance(outcome, SceneFailure):
+            if debug and outcome.traceback:
+                print(outcome.traceback, file=sys.stderr, end="")
+            scene = selected[len(results)]
+            outcome = error_result(scene, outcome.reason, faults, keep_images=keep)
+        results.append(outcome)
+        print(_row(outcome), flush=True)
+
+    if jobs == 1:
+        _run_serial(tasks, on_outcome)
+    else:
+        _run_parallel(tasks, jobs, on_outcome)
     suite = SuiteResult(results, time.perf_counter() - start, tuple(faults))
     _print_summary(suite)
     record = conform_record(suite)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -27,11 +28,15 @@ def render_scene(
     adaptive: bool = False,
     numerics: str = "robust",
     explain: bool = False,
+    timeout: float | None = None,
 ) -> Path:
     """Render `scene_path` into `output` (.png, .exr or .npy); returns the output path.
 
     Nothing is written unless the render completes (the file is renamed into place).
+    Past `timeout` seconds of rendering, `tracer.render.RenderTimeout` is raised.
     """
+    if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
+        raise UsageError(f"--timeout: expected a positive number of seconds, got {timeout:g}")
     try:
         out = check_image_path(output)
     except ValueError as err:
@@ -56,6 +61,7 @@ def render_scene(
                 progress=Progress("render"),
                 adaptive=adaptive,
                 numerics=numerics,
+                timeout=timeout,
             )
         except ValueError as err:
             raise UsageError(str(err)) from None
@@ -67,7 +73,7 @@ def render_scene(
     else:
         from reference import render_reference
 
-        ref = render_reference(scene, spp=spp, seed=seed, variant=variant)
+        ref = render_reference(scene, spp=spp, seed=seed, variant=variant, timeout=timeout)
         image, seconds = ref.image, ref.seconds
     tracer.write_image(image, out)
     h, w = image.shape[:2]
