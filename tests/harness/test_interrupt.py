@@ -92,6 +92,20 @@ def test_a_signal_stops_conform_and_its_workers(tmp_path, signum, status):
     assert not out.exists() and leftovers(tmp_path) == []
 
 
+def test_workers_leave_when_conform_is_killed(tmp_path):
+    scenes = [str(write_slow_scene(tmp_path, f"slow{i}.toml")) for i in range(2)]
+    proc = start_cli(["conform", *scenes, "-j", "2"])
+    try:
+        pids = wait_for_workers(proc, 2)
+        time.sleep(1.0)
+        proc.kill()  # SIGKILL: no handler runs in the parent
+        proc.wait(timeout=LOOSE_STOP_SECONDS)
+        left = wait_gone(pids)
+    finally:
+        kill_all(proc)
+    assert left == [], f"workers {left} outlived their parent"
+
+
 # Opens an output as every command does (a temporary name, renamed at the end),
 # then is terminated while it holds it.
 _TERMINATED_WHILE_WRITING = """
