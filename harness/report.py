@@ -3,8 +3,9 @@
 `write_report` turns a conformance run into a folder: index.html (one page, no
 network, a little plain JavaScript for the slider, filters and keys),
 results.json, and images/ with each scene's two renders, its Delta E and SSIM
-maps and a zoom on its worst region. The folder is built under a temporary
-name and renamed into place, so an old report is replaced whole or not at all.
+maps and a zoom on its worst region, named by the scene's id
+(`harness.scene_ids`). The folder is built under a temporary name and renamed
+into place, so an old report is replaced whole or not at all.
 """
 
 from __future__ import annotations
@@ -13,7 +14,6 @@ import base64
 import io
 import json
 import os
-import re
 import shutil
 import tempfile
 from dataclasses import asdict
@@ -78,11 +78,6 @@ def _zoom(rgb8: np.ndarray, region: tuple[int, int, int, int]) -> np.ndarray:
     return crop.repeat(ZOOM_FACTOR, axis=0).repeat(ZOOM_FACTOR, axis=1)
 
 
-def anchor_of(path: str) -> str:
-    """A permalink id from a scene's file name: letters, digits and dashes."""
-    return re.sub(r"[^a-z0-9-]+", "-", Path(path).stem.lower()).strip("-") or "scene"
-
-
 def _rows(s: SceneResult) -> tuple[MetricRow, ...]:
     def row(name, m, passed, failures=()):
         nan_free = {k: (None if v != v else v) for k, v in asdict(m).items()}
@@ -94,8 +89,7 @@ def _rows(s: SceneResult) -> tuple[MetricRow, ...]:
     return tuple(rows)
 
 
-def _scene_page(s: SceneResult, images_dir: Path) -> ScenePage:
-    anchor = anchor_of(s.path)
+def _scene_page(s: SceneResult, scene_id: str, images_dir: Path) -> ScenePage:
     region = worst_region(s.images["delta_e"])
     renders = {
         "tracer": tone_map(s.images["tracer"], s.exposure),
@@ -110,11 +104,11 @@ def _scene_page(s: SceneResult, images_dir: Path) -> ScenePage:
     }
     paths = {}
     for role, rgb8 in pictures.items():
-        name = f"{anchor}.{role}.png"
+        name = f"{scene_id}.{role}.png"
         (images_dir / name).write_bytes(_png_bytes(rgb8))
         paths[role] = f"images/{name}"
     return ScenePage(
-        anchor=anchor,
+        id=scene_id,
         path=s.path,
         title=s.title,
         description=s.description,
@@ -136,17 +130,17 @@ def _scene_page(s: SceneResult, images_dir: Path) -> ScenePage:
     )
 
 
-def _matrix(scenes: list[SceneResult]) -> dict[str, dict[str, MatrixCell]]:
-    features = sorted({f for s in scenes for f in s.features})
+def _matrix(scenes: list[tuple[SceneResult, str]]) -> dict[str, dict[str, MatrixCell]]:
+    features = sorted({f for s, _ in scenes for f in s.features})
     matrix: dict[str, dict[str, MatrixCell]] = {f: {} for f in features}
-    for s in scenes:
+    for s, scene_id in scenes:
         for f in features:
             v = s.verdicts.get(f)
             if v is None:
-                matrix[f][anchor_of(s.path)] = MatrixCell("", "")
+                matrix[f][scene_id] = MatrixCell("", "")
             else:
                 worst = f"dE {v.metrics.delta_e_mean:.3f}" if v.metrics.pixels else "empty"
-                matrix[f][anchor_of(s.path)] = MatrixCell("pass" if v.passed else "fail", worst)
+                matrix[f][scene_id] = MatrixCell("pass" if v.passed else "fail", worst)
     return matrix
 
 
@@ -158,9 +152,15 @@ def build_report(
     bench: dict | None = None,
     hard_cases: dict | None = None,
 ) -> Report:
-    """The report's data, writing each scene's images into `images_dir`."""
-    shown = [s for s in suite.scenes if not (failures_only and s.passed)]
-    pages = tuple(_scene_page(s, images_dir) for s in shown)
+    """The report's data, writing each scene's images into `images_dir`.
+
+    `record` is the run's results (`harness.results.conform_record`), whose
+    scene ids the page uses.
+    """
+    ids = [r["id"] for r in record["scenes"]]
+    shown = [(s, i) for s, i in zip(suite.scenes, ids, strict=True)]
+    shown = [(s, i) for s, i in shown if not (failures_only and s.passed)]
+    pages = tuple(_scene_page(s, i, images_dir) for s, i in shown)
     bar = base64.b64encode(_png_bytes(colour_bar())).decode()
     return Report(
         created=record["created"],
@@ -170,7 +170,7 @@ def build_report(
         environment=record["environment"],
         faults=suite.faults,
         tone_mapping=TONE_MAPPING,
-        features=tuple(sorted({f for s in shown for f in s.features})),
+        features=tuple(sorted({f for s, _ in shown for f in s.features})),
         matrix=_matrix(shown),
         feature_passed={f: v["passed"] for f, v in record["features"].items()},
         scenes=pages,

@@ -21,7 +21,7 @@ class MetricRow:
 
 @dataclass(frozen=True)
 class ScenePage:
-    anchor: str  # permalink id, from the file name
+    id: str  # unique and stable (harness.scene_ids): HTML id, permalink, image names
     path: str
     title: str
     description: str
@@ -43,7 +43,7 @@ class ScenePage:
 
     @property
     def search_text(self) -> str:
-        return " ".join([self.anchor, self.title, *self.features]).lower()
+        return " ".join([self.id, self.title, *self.features]).lower()
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ class Report:
     faults: tuple[str, ...]
     tone_mapping: str
     features: tuple[str, ...]
-    matrix: dict[str, dict[str, MatrixCell]]  # feature -> scene anchor -> cell
+    matrix: dict[str, dict[str, MatrixCell]]  # feature -> scene id -> cell
     feature_passed: dict[str, bool]
     scenes: tuple[ScenePage, ...]
     failures_only: bool

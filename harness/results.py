@@ -5,7 +5,8 @@ Top level: ``schema`` ("whitted-harness-results"), ``schema_version``, ``kind``
 version and git commit, Mitsuba version and variant, machine), ``faults`` (the
 planted faults of the run, empty for a real one), ``seconds``, then the kind's
 own sections: for "conform", ``passed``, ``scenes`` and ``features``; for
-"bench", ``bench``.
+"bench", ``bench``. Each conform scene carries its ``id`` (`harness.scene_ids`),
+the name of its images and section in the report.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ import tracer
 from tracer.atomic import write_bytes_atomic
 
 from .conform import SceneResult, SuiteResult
+from .scene_ids import scene_ids
 
 SCHEMA = "whitted-harness-results"
 SCHEMA_VERSION = 1
@@ -80,8 +82,10 @@ def finite_json(x: Any) -> Any:
     return x
 
 
-def scene_record(s: SceneResult) -> dict[str, Any]:
+def scene_record(s: SceneResult, scene_id: str) -> dict[str, Any]:
+    """One scene's figures, under its run-wide `scene_id`."""
     return {
+        "id": scene_id,
         "path": s.path,
         "title": s.title,
         "description": s.description,
@@ -112,6 +116,7 @@ def scene_record(s: SceneResult) -> dict[str, Any]:
 def conform_record(suite: SuiteResult) -> dict[str, Any]:
     """The results of a conformance run as one JSON-ready dict."""
     first = suite.scenes[0] if suite.scenes else None
+    ids = scene_ids([s.path for s in suite.scenes])
     env = environment(
         first.mitsuba_version if first else None, first.reference_variant if first else None
     )
@@ -131,7 +136,7 @@ def conform_record(suite: SuiteResult) -> dict[str, Any]:
                 "failed": sum(not s.passed for s in suite.scenes),
                 "errors": len(suite.errors),
             },
-            "scenes": [scene_record(s) for s in suite.scenes],
+            "scenes": [scene_record(s, i) for s, i in zip(suite.scenes, ids, strict=True)],
             "features": suite.feature_verdicts(),
         }
     )

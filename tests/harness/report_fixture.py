@@ -12,7 +12,13 @@ from harness.results import conform_record
 HOSTILE_TITLE = '<script>window.__pwned = 1</script><img src=x onerror="window.__pwned = 2">'
 
 
-def scene_result(name: str, title: str, broken: bool) -> SceneResult:
+def scene_result(
+    name: str,
+    title: str,
+    broken: bool,
+    path: str | None = None,
+    description: str = "a <b>description</b> & more",
+) -> SceneResult:
     rng = np.random.default_rng(len(name))
     a = rng.uniform(0.1, 0.8, (30, 40, 3)).astype(np.float32)
     b = a.copy()
@@ -24,9 +30,9 @@ def scene_result(name: str, title: str, broken: bool) -> SceneResult:
     failures = tuple(f"image: {f}" for f in limits.failures(overall))
     verdict = FeatureVerdict("sphere", not failures, overall, 1200, 1200, failures)
     return SceneResult(
-        path=f"scenes/{name}.toml",
+        path=path or f"scenes/{name}.toml",
         title=title,
-        description="a <b>description</b> & more",
+        description=description,
         features=("sphere",),
         passed=not failures,
         limits=limits,
@@ -59,4 +65,10 @@ def synthetic_suite() -> tuple[SuiteResult, dict]:
         ],
         seconds=1.5,
     )
+    return suite, conform_record(suite)
+
+
+def suite_of(results: list[SceneResult]) -> tuple[SuiteResult, dict]:
+    """A run of these scene results and its results record."""
+    suite = SuiteResult(results, seconds=1.5)
     return suite, conform_record(suite)

@@ -4,7 +4,7 @@ import json
 
 import numpy as np
 
-from harness.report import anchor_of, build_report, render_html, worst_region, write_report
+from harness.report import build_report, render_html, worst_region, write_report
 from harness.results import SCHEMA, SCHEMA_VERSION
 
 from .report_fixture import HOSTILE_TITLE, synthetic_suite
@@ -17,26 +17,20 @@ def test_worst_region_finds_the_planted_difference():
     assert x <= 10 and x + w >= 20 - 1 and y <= 40 and y + h >= 50 - 1
 
 
-def test_anchor_is_safe_for_urls():
-    assert anchor_of("scenes/My Scene<1>.toml") == "my-scene-1"
-
-
 def test_data_model_counts_and_matrix(tmp_path):
     suite, record = synthetic_suite()
     report = build_report(suite, record, tmp_path)
+    good, bad = (s["id"] for s in record["scenes"])
     assert (report.passed, report.failed) == (1, 1)
-    assert report.matrix["sphere"]["good-scene"].verdict == "pass"
-    assert report.matrix["sphere"]["bad-scene"].verdict == "fail"
-    assert {p.name for p in tmp_path.iterdir()} >= {
-        "bad-scene.delta_e.png",
-        "good-scene.tracer.png",
-    }
+    assert report.matrix["sphere"][good].verdict == "pass"
+    assert report.matrix["sphere"][bad].verdict == "fail"
+    assert {p.name for p in tmp_path.iterdir()} >= {f"{bad}.delta_e.png", f"{good}.tracer.png"}
 
 
 def test_failures_only_leaves_passing_scenes_out(tmp_path):
     suite, record = synthetic_suite()
     report = build_report(suite, record, tmp_path, failures_only=True)
-    assert [s.anchor for s in report.scenes] == ["bad-scene"]
+    assert [s.id for s in report.scenes] == [record["scenes"][1]["id"]]
 
 
 def test_scene_text_is_escaped(tmp_path):

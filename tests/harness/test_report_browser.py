@@ -22,6 +22,11 @@ if not (CHROMIUM and DRIVER):
 
 
 @pytest.fixture(scope="module")
+def ids():
+    return [s["id"] for s in synthetic_suite()[1]["scenes"]]
+
+
+@pytest.fixture(scope="module")
 def page(tmp_path_factory):
     from selenium.webdriver.chrome.options import Options
     from selenium.webdriver.chrome.service import Service
@@ -66,27 +71,27 @@ SHOWN_IDS = (
 )
 
 
-def test_failed_only_filter_hides_passing_scenes(page):
+def test_failed_only_filter_hides_passing_scenes(page, ids):
     shown = SHOWN_IDS
-    assert page.execute_script(shown) == ["good-scene", "bad-scene"]
+    assert page.execute_script(shown) == ids
     page.find_element("id", "failed-only").click()
-    assert page.execute_script(shown) == ["bad-scene"]
+    assert page.execute_script(shown) == ids[1:]
     page.find_element("id", "failed-only").click()
 
 
-def test_slider_changes_what_is_visible(page):
-    over = page.find_element("css selector", "#bad-scene img.over")
+def test_slider_changes_what_is_visible(page, ids):
+    over = page.find_element("css selector", f"#{ids[1]} img.over")
     before = over.value_of_css_property("clip-path")
     page.execute_script(
-        "const s = document.querySelector('#bad-scene .slider'); s.value = 10;"
+        f"const s = document.querySelector('#{ids[1]} .slider'); s.value = 10;"
         "s.dispatchEvent(new Event('input'));"
     )
     after = over.value_of_css_property("clip-path")
     assert before != after and "90%" in after
 
 
-def test_hostile_title_stays_text(page):
-    heading = page.find_element("css selector", "#bad-scene h2").text
+def test_hostile_title_stays_text(page, ids):
+    heading = page.find_element("css selector", f"#{ids[1]} h2").text
     assert "<script>" in heading and "onerror" in heading
     assert page.execute_script("return window.__pwned === undefined;")
     assert HOSTILE_TITLE.startswith("<script>")
