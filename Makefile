@@ -2,6 +2,8 @@
 # Both install what they need first, so they work on a fresh machine.
 PYTHON ?= python3
 REPORT ?= reports/latest
+# A `tracer bench --json` file for `make conform` to show (none by default: "not run").
+BENCH ?=
 APT_PACKAGES = libllvm19 chromium chromium-driver clang-format valgrind
 SETUP_STAMP = build/.setup-done
 
@@ -24,12 +26,14 @@ $(SETUP_STAMP): pyproject.toml CMakeLists.txt
 
 setup: $(SETUP_STAMP)
 
-# The hard-case table goes into the report folder first, so the report shows it;
-# either failing fails the job, but the report is written all the same.
+# The hard-case table goes into the report folder first and is named, so the report
+# shows it (exit 0 or 1: the table was written; else its section says "not run"), as is
+# BENCH when given; either failing fails the job, but the report is written all the same.
 conform: setup
 	mkdir -p $(REPORT)
 	hard=0; $(PYTHON) -m harness.hardcases --json $(REPORT)/hard-cases.json || hard=$$?; \
-	tracer conform --report $(REPORT) && exit $$hard
+	case $$hard in 0|1) table="--hard-cases $(REPORT)/hard-cases.json";; *) table="";; esac; \
+	tracer conform --report $(REPORT) $$table $(if $(BENCH),--bench $(BENCH)) && exit $$hard
 
 test: setup lint pytest sanitize
 

@@ -83,6 +83,8 @@ def _add_conform(sub) -> None:
     p.add_argument("--report", help="write the HTML report and results.json into this folder")
     p.add_argument("--json", help="write the results JSON to this file")
     p.add_argument("--failures-only", action="store_true", help="report only failing scenes")
+    p.add_argument("--bench", metavar="FILE", help="show this tracer bench --json file")
+    p.add_argument("--hard-cases", metavar="FILE", help="show this harness.hardcases --json table")
     p.add_argument("--refresh", action="store_true", help="re-render cached references")
     p.add_argument("--variant", help="Mitsuba variant (default llvm_ad_rgb)")
     p.add_argument(
@@ -110,7 +112,7 @@ def _add_bench(sub) -> None:
     p.add_argument("scenes", nargs="*", help="scene files (default: scenes/bench/)")
     p.add_argument("--spp", type=int, nargs="+", help="spp list (default 1 4 16 64 256)")
     p.add_argument("--json", help="write the results JSON to this file")
-    p.add_argument("--report", help="report folder: bench.json there is shown by conform --report")
+    p.add_argument("--report", help="write bench.json into this folder (for conform --bench)")
 
 
 def _add_export(sub) -> None:
@@ -189,6 +191,8 @@ def _dispatch(args: argparse.Namespace) -> int:
             allow_outside=args.allow_outside,
             scene_timeout=args.scene_timeout,
             debug=args.debug,
+            bench=args.bench,
+            hard_cases=args.hard_cases,
         )
         return _suite_status(suite)
     if args.command == "bench":

@@ -32,7 +32,7 @@ from .colormap import (
 )
 from .conform import SceneResult, SuiteResult
 from .report_data import MatrixCell, MetricRow, Report, ScenePage
-from .results import read_json
+from .report_inputs import ReportInputs
 
 TEMPLATES = Path(__file__).parent / "templates"
 TONE_MAPPING = (
@@ -155,7 +155,8 @@ def build_report(
     """The report's data, writing each scene's images into `images_dir`.
 
     `record` is the run's results (`harness.results.conform_record`), whose
-    scene ids the page uses.
+    scene ids the page uses; `bench` and `hard_cases` are records already
+    checked against their schemas (`harness.report_inputs`), None when not run.
     """
     ids = [r["id"] for r in record["scenes"]]
     shown = [(s, i) for s, i in zip(suite.scenes, ids, strict=True)]
@@ -179,35 +180,14 @@ def build_report(
         delta_e_scale_max=DELTA_E_SCALE_MAX,
         ssim_scale_min=SSIM_SCALE_MIN,
         bench=_bench_plots(bench),
-        bench_specialisations=(bench or {}).get("bench", {}).get("specialisations", []),
+        bench_specialisations=bench["bench"]["specialisations"] if bench else None,
         hard_cases=hard_cases,
     )
 
 
-# Files other tools leave in a report folder, kept when the folder is rewritten.
-KEPT_FILES = ("bench.json", "hard-cases.json")
-
-
-def _read_kept(path: Path, reader):
-    """A kept file's contents, or None when absent or of another schema (not fatal)."""
-    if not path.is_file():
+def _bench_plots(bench: dict | None) -> list[dict] | None:
+    if bench is None:
         return None
-    try:
-        return reader(path)
-    except (ValueError, OSError):
-        return None
-
-
-def _read_hard_cases(path: Path) -> dict:
-    record = json.loads(path.read_text())
-    if record.get("schema") != "whitted-hard-cases" or record.get("schema_version") != 1:
-        raise ValueError(f"{path}: not a whitted-hard-cases v1 file")
-    return record
-
-
-def _bench_plots(bench: dict | None) -> list[dict]:
-    if not bench:
-        return []
     from .commands.bench import bench_plots
 
     return bench_plots(bench)
@@ -235,25 +215,31 @@ def render_html(report: Report) -> str:
 
 
 def write_report(
-    suite: SuiteResult, record: dict, out_dir: Path, failures_only: bool = False
+    suite: SuiteResult,
+    record: dict,
+    out_dir: Path,
+    failures_only: bool = False,
+    inputs: ReportInputs | None = None,
 ) -> Path:
     """Write the report folder `out_dir` whole; returns the path of its index.html.
 
-    A bench.json that `tracer bench --report` left in the folder, and a
-    hard-cases.json that `python -m harness.hardcases --json` wrote there, are
-    kept, and shown: the time-against-error plots and the hard-case table.
+    `inputs` are the bench record and the hard-case table named on the command
+    line (`harness.report_inputs`); a section with no input says "not run".
+    Nothing else in `out_dir` is read. A named input file that lies in
+    `out_dir` is kept there.
     """
     out_dir = Path(out_dir)
-    bench = _read_kept(out_dir / "bench.json", read_json)
-    hard = _read_kept(out_dir / "hard-cases.json", _read_hard_cases)
+    inputs = inputs or ReportInputs()
+    kept = [p for p in inputs.files if p.parent.resolve() == out_dir.resolve()]
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
     try:
         (tmp / "images").mkdir()
-        report = build_report(suite, record, tmp / "images", failures_only, bench, hard)
-        for name in KEPT_FILES:
-            if (out_dir / name).is_file():
-                shutil.copy2(out_dir / name, tmp / name)
+        report = build_report(
+            suite, record, tmp / "images", failures_only, inputs.bench, inputs.hard_cases
+        )
+        for path in kept:
+            shutil.copy2(path, tmp / path.name)
         (tmp / "index.html").write_text(render_html(report), encoding="utf-8")
         (tmp / "results.json").write_text(json.dumps(record, indent=1, allow_nan=False))
         old = None

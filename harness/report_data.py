@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 
 @dataclass(frozen=True)
@@ -69,6 +69,7 @@ class Report:
     colour_bar: str
     delta_e_scale_max: float
     ssim_scale_min: float
-    bench: list[dict] = field(default_factory=list)  # speed-against-error plots (SVG)
-    bench_specialisations: list[dict] = field(default_factory=list)  # on/off timings
+    # The other inputs, each None when not run (no file named; `harness.report_inputs`).
+    bench: list[dict] | None = None  # per bench scene: plot (SVG) and headlines
+    bench_specialisations: list[dict] | None = None  # on/off timings
     hard_cases: dict | None = None  # the hard-case table (harness.hardcases JSON)

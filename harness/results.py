@@ -145,11 +145,3 @@ def conform_record(suite: SuiteResult) -> dict[str, Any]:
 def write_json(record: dict[str, Any], path: str | Path) -> Path:
     """Write `record` atomically (temporary name, then rename)."""
     return write_bytes_atomic(path, json.dumps(record, indent=1, allow_nan=False).encode())
-
-
-def read_json(path: str | Path) -> dict[str, Any]:
-    """Read a results file, refusing other schemas and versions."""
-    record = json.loads(Path(path).read_text())
-    if record.get("schema") != SCHEMA or record.get("schema_version") != SCHEMA_VERSION:
-        raise ValueError(f"{path}: not a {SCHEMA} v{SCHEMA_VERSION} file")
-    return record

@@ -26,3 +26,6 @@ MAX_SCENE_BYTES = 16 * 1024 * 1024
 # float32's largest value, so every accepted scene renders finite pixels.
 MAX_INTENSITY = 1e12
 MAX_LIGHT_COLOR = 1e3
+# Bytes of a JSON file the report shows (a bench or hard-case table): a real one
+# is tens of kB; 4 MiB leaves room for fifty times more and parses in a fraction of a second.
+MAX_REPORT_INPUT_BYTES = 4 * 1024 * 1024

@@ -163,6 +163,7 @@ def run_bench(
     if report:
         write_json(record, Path(report) / "bench.json")
         print(
-            f"bench results: {Path(report) / 'bench.json'} (the next conform --report shows them)"
+            f"bench results: {Path(report) / 'bench.json'}"
+            " (tracer conform --report DIR --bench FILE shows them)"
         )
     return record

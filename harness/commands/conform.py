@@ -134,18 +134,27 @@ def run_conform(
     allow_outside: bool = False,
     scene_timeout: float | None = SCENE_TIMEOUT_SECONDS,
     debug: bool = False,
+    bench: str | Path | None = None,
+    hard_cases: str | Path | None = None,
 ) -> SuiteResult:
     """Run the suite over `scenes` (default: scenes/), print the table, write results.
 
     Every scene is loaded first (`BadInputs` names each refused one, nothing renders).
     A scene that fails with an internal error or runs past `scene_timeout` seconds is
     recorded as an error (`SceneResult.error`) and the others go on; with `debug`,
-    the error's traceback is printed.
+    the error's traceback is printed. `bench` and `hard_cases` name the other files
+    the report shows (`harness.report_inputs`); they are checked before any scene renders.
     """
+    from ..report_inputs import read_report_inputs
+
     if jobs < 1:
         raise UsageError(f"-j: expected at least 1, got {jobs}")
     if scene_timeout is not None and not (math.isfinite(scene_timeout) and scene_timeout > 0):
         raise UsageError(f"--scene-timeout: expected a positive number, got {scene_timeout:g}")
+    for option, value in (("--bench", bench), ("--hard-cases", hard_cases)):
+        if value is not None and report is None:
+            raise UsageError(f"{option}: shown only in a report, give --report DIR too")
+    inputs = read_report_inputs(bench, hard_cases)
     try:
         selected = select_scenes(scenes or [DEFAULT_SCENES], feature, allow_outside)
     except BadInputs:
@@ -183,6 +192,6 @@ def run_conform(
     if report is not None:
         from ..report import write_report
 
-        index = write_report(suite, record, Path(report), failures_only=failures_only)
+        index = write_report(suite, record, Path(report), failures_only, inputs)
         print(f"report: {index}")
     return suite

@@ -9,11 +9,43 @@ from typing import Any
 
 from tracer.atomic import write_bytes_atomic
 
+from ..json_input import read_json_input
+from ..json_shape import Bool, Const, Either, Int, ListOf, MapOf, Null, Num, Obj, Str, nullable
 from .record import COLUMNS, CaseRecord
 from .registry import Run
 
 SCHEMA = "whitted-hard-cases"
 SCHEMA_VERSION = 1
+
+# One case as `CaseRecord.to_json` writes it; a non-finite figure is a word.
+_FIGURE = Either(Num(), Null(), Const("nan"), Const("inf"), Const("-inf"))
+CASE_SHAPE = Obj(
+    {
+        "name": Str(),
+        "setup": Str(),
+        "truth": Str(),
+        "metric": Str(),
+        "unit": Str(),
+        "figures": MapOf(_FIGURE),
+        "tolerance": Num(),
+        "tolerance_reason": Str(),
+        "samples": Int(),
+        "excluded": Int(),
+        "notes": ListOf(Str()),
+        "tracer_passes": Bool(),
+    }
+)
+# The whole file as `table_record` writes it (schema and version first: they are checked first).
+TABLE_SHAPE = Obj(
+    {
+        "schema": Const(SCHEMA),
+        "schema_version": Const(SCHEMA_VERSION),
+        "mitsuba_version": nullable(Str()),
+        "variant": nullable(Str()),
+        "columns": ListOf(Str()),
+        "cases": ListOf(CASE_SHAPE),
+    }
+)
 
 
 def table_record(run: Run) -> dict[str, Any]:
@@ -34,6 +66,17 @@ def write_table(run: Run, path: str | Path) -> Path:
     text = json.dumps(table_record(run), indent=2, allow_nan=False) + "\n"
     write_bytes_atomic(path, text.encode())
     return path
+
+
+def read_table(path: str | Path) -> dict[str, Any]:
+    """A table `write_table` wrote, read as untrusted input (`harness.json_input`).
+
+    Raises
+    ------
+    tracer.SceneError
+        The file is not such a table; the message names the key.
+    """
+    return read_json_input(path, TABLE_SHAPE)
 
 
 def _cell(value: float | None) -> str:

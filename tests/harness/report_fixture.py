@@ -1,15 +1,25 @@
-"""A small synthetic conformance run for report tests: no renderer needed."""
+"""A small synthetic conformance run for report tests, and the other inputs a report
+shows (a bench record, a hard-case table) from their real writers: no renderer needed."""
 
 from __future__ import annotations
 
+import sys
+import types
+from pathlib import Path
+
 import numpy as np
 
+from harness.bench import Run, SceneBench
 from harness.conform import FeatureVerdict, SceneResult, SuiteResult
 from harness.gates import Limits
+from harness.hardcases.record import COLUMNS, CaseRecord
+from harness.hardcases.registry import Run as HardCaseRun
+from harness.hardcases.table import write_table
 from harness.metrics import compare_images
 from harness.results import conform_record
 
 HOSTILE_TITLE = '<script>window.__pwned = 1</script><img src=x onerror="window.__pwned = 2">'
+BENCH_SCENE = Path(__file__).resolve().parents[2] / "scenes" / "bench" / "showcase-640.toml"
 
 
 def scene_result(
@@ -72,3 +82,69 @@ def suite_of(results: list[SceneResult]) -> tuple[SuiteResult, dict]:
     """A run of these scene results and its results record."""
     suite = SuiteResult(results, seconds=1.5)
     return suite, conform_record(suite)
+
+
+def _bench_run(renderer: str, spp: int, seconds: float, error: float) -> Run:
+    return Run(renderer, spp, spp, seconds, (seconds,), None, error, 10 * error, 0.99, spp, 100)
+
+
+def _scene_bench(path: Path, spps) -> SceneBench:
+    bench = SceneBench(str(path), "Bench <scene>", 10, 10, False, reference_seconds=2.0)
+    for renderer, rate in (("tracer", 0.01), ("mitsuba-stratified", 0.03)):
+        bench.runs += [_bench_run(renderer, spp, rate * spp, 0.5 * spp**-0.75) for spp in spps]
+    bench.process_seconds = {"tracer": 0.5, "mitsuba": 3.0}
+    bench.thread_seconds = {"1": 1.8, "all": 1.0}
+    bench.dispatch_seconds = {"kind": 1.0, "virtual": 1.1}
+    bench.numerics = {n: {"seconds": 0.1, "delta_e_mean": 0.01, "delta_e_p99": 0.1} for n in "ab"}
+    return bench
+
+
+SPECIALISATION = {
+    "name": "no shadow rays (lone sphere)",
+    "scene": "sphere-one-light.toml",
+    "spp": 16,
+    "seconds_on": 0.1,
+    "seconds_off": 0.2,
+    "rays_on": 10,
+    "rays_off": 20,
+    "speedup": 2.0,
+    "same_image": True,
+}
+
+
+def write_bench(monkeypatch, json_path: Path | None = None, report: Path | None = None) -> dict:
+    """`tracer bench` itself writes its JSON, with made-up timings in place of renders."""
+    from harness.commands import bench as command
+
+    monkeypatch.setattr(command, "bench_scene", _scene_bench)
+    monkeypatch.setattr(command, "specialisation_runs", lambda: [dict(SPECIALISATION)])
+    reference = types.ModuleType("reference")
+    reference.choose_variant = lambda: "llvm_ad_rgb"
+    monkeypatch.setitem(sys.modules, "reference", reference)
+    monkeypatch.setitem(sys.modules, "mitsuba", types.SimpleNamespace(__version__="3.9.1"))
+    return command.run_bench([BENCH_SCENE], [1, 4, 16], json_path, report)
+
+
+def hard_case_run() -> HardCaseRun:
+    """Two hard cases, one with a non-finite and a missing figure."""
+    figures = {c: 0.0 for c in COLUMNS}
+    records = (
+        CaseRecord(
+            "far-sphere-1e4", "a <b>far</b> sphere", "closed form", "wrong hits", "%", figures
+        ),  # fmt: skip
+        CaseRecord(
+            "grazing-plane",
+            "rays along a plane",
+            "exact",
+            "misses",
+            "per million",
+            {**figures, "tutorial": float("inf"), "mitsuba": None},
+            samples=10,
+        ),  # fmt: skip
+    )
+    return HardCaseRun(records, "3.9.1", "llvm_ad_rgb")
+
+
+def write_hard_cases(path: Path) -> Path:
+    """`python -m harness.hardcases --json` itself writes its table."""
+    return write_table(hard_case_run(), path)

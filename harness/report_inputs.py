@@ -1,0 +1,44 @@
+"""The report's inputs besides the conformance run: only the files named on the command line.
+
+`tracer conform --report DIR --bench FILE --hard-cases FILE` shows a
+`tracer bench --json` record and a `python -m harness.hardcases --json` table;
+nothing is picked up from DIR. Each file is read as untrusted input before any
+scene renders, so a bad one costs one line and exit 2, not a run. A section
+whose file is not named says "not run".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .bench_schema import read_bench
+from .hardcases.table import read_table
+
+
+@dataclass(frozen=True)
+class ReportInputs:
+    """The checked records (None: not named) and the files they came from."""
+
+    bench: dict[str, Any] | None = None
+    hard_cases: dict[str, Any] | None = None
+    files: tuple[Path, ...] = ()
+
+
+def read_report_inputs(
+    bench: str | Path | None = None, hard_cases: str | Path | None = None
+) -> ReportInputs:
+    """Read and check the named files.
+
+    Raises
+    ------
+    tracer.SceneError
+        A file is unreadable, too large, not JSON or not of its schema.
+    """
+    named = [Path(p) for p in (bench, hard_cases) if p is not None]
+    return ReportInputs(
+        bench=read_bench(bench) if bench is not None else None,
+        hard_cases=read_table(hard_cases) if hard_cases is not None else None,
+        files=tuple(named),
+    )
