@@ -1,9 +1,10 @@
-"""Log-log plots of time against error, as inline SVG (no plotting library needed)."""
+"""Log-log plots of time against error: the geometry, which `templates/time_error.svg.j2`
+draws as inline SVG (no plotting library needed, and every label escaped by the template)."""
 
 from __future__ import annotations
 
 import math
-from html import escape
+from dataclasses import dataclass
 
 # One colour per configuration, distinguishable in print and for most colour vision.
 _COLOURS = {
@@ -15,6 +16,32 @@ _COLOURS = {
     "mitsuba-path": "#8c564b",
 }
 WIDTH, HEIGHT, MARGIN = 560, 360, 60
+_OTHER_COLOUR = "#333"
+
+
+@dataclass(frozen=True)
+class Series:
+    """One renderer's line: its points, its dots with their tooltips, its legend row."""
+
+    name: str
+    colour: str
+    points: str  # the polyline's "x,y x,y ..."
+    dots: tuple[tuple[float, float, str], ...]  # x, y, tooltip
+    legend_y: float
+
+
+@dataclass(frozen=True)
+class TimeErrorPlot:
+    """What the SVG draws, in its own pixel coordinates."""
+
+    title: str
+    width: int
+    height: int
+    frame: tuple[float, float, float, float]  # x, y, width, height of the axes' box
+    x_ticks: tuple[tuple[float, str], ...]  # x, label
+    y_ticks: tuple[tuple[float, str], ...]  # y, label
+    targets: tuple[tuple[float, str], ...]  # y, label of a dashed target line
+    series: tuple[Series, ...]
 
 
 def _log_range(values: list[float]) -> tuple[float, float]:
@@ -22,13 +49,24 @@ def _log_range(values: list[float]) -> tuple[float, float]:
     return math.floor(lo), math.ceil(hi) if math.ceil(hi) > math.floor(lo) else math.floor(lo) + 1
 
 
-def time_error_svg(title: str, runs: list[dict], targets: tuple[float, ...] = ()) -> str:
-    """`runs`: dicts with renderer, seconds, delta_e_mean; one polyline per renderer."""
-    pts = [r for r in runs if r["seconds"] > 0 and r["delta_e_mean"] and r["delta_e_mean"] > 0]
+def _order(name: str) -> tuple[int, str]:
+    """Known configurations in their colour order, any other after them by name."""
+    known = list(_COLOURS)
+    return (known.index(name) if name in known else len(known), name)
+
+
+def time_error_plot(
+    title: str, runs: list[dict], targets: tuple[float, ...] = ()
+) -> TimeErrorPlot | None:
+    """`runs`: dicts with renderer, spp, seconds, delta_e_mean; one line per renderer.
+
+    None when no run has a positive time and error (nothing to put on log axes).
+    """
+    pts = [r for r in runs if r["seconds"] > 0 and r["delta_e_mean"] > 0]
     if not pts:
-        return ""
+        return None
     x0, x1 = _log_range([r["seconds"] for r in pts])
-    y0, y1 = _log_range([r["delta_e_mean"] for r in pts] + list(targets))
+    y0, y1 = _log_range([r["delta_e_mean"] for r in pts] + [t for t in targets if t > 0])
     w, h = WIDTH - 2 * MARGIN, HEIGHT - 2 * MARGIN
 
     def sx(t: float) -> float:
@@ -37,50 +75,28 @@ def time_error_svg(title: str, runs: list[dict], targets: tuple[float, ...] = ()
     def sy(e: float) -> float:
         return MARGIN + (y1 - math.log10(e)) / (y1 - y0) * h
 
-    out = [
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" '
-        f'viewBox="0 0 {WIDTH} {HEIGHT}" font-family="sans-serif" font-size="11">',
-        f'<text x="{WIDTH / 2}" y="18" text-anchor="middle" font-size="13">{escape(title)}</text>',
-        f'<rect x="{MARGIN}" y="{MARGIN}" width="{w}" height="{h}" fill="none" stroke="#888"/>',
-    ]
-    for k in range(x0, x1 + 1):
-        x = sx(10.0**k)
-        out.append(f'<line x1="{x}" y1="{MARGIN}" x2="{x}" y2="{MARGIN + h}" stroke="#eee"/>')
-        out.append(f'<text x="{x}" y="{MARGIN + h + 14}" text-anchor="middle">1e{k} s</text>')
-    for k in range(y0, y1 + 1):
-        y = sy(10.0**k)
-        out.append(f'<line x1="{MARGIN}" y1="{y}" x2="{MARGIN + w}" y2="{y}" stroke="#eee"/>')
-        out.append(f'<text x="{MARGIN - 4}" y="{y + 4}" text-anchor="end">1e{k}</text>')
-    for target in targets:
-        y = sy(target)
-        out.append(
-            f'<line x1="{MARGIN}" y1="{y}" x2="{MARGIN + w}" y2="{y}" stroke="#aaa" '
-            f'stroke-dasharray="4 3"/><text x="{MARGIN + w - 2}" y="{y - 3}" text-anchor="end" '
-            f'fill="#777">dE {target}</text>'
-        )
-    out.append(
-        f'<text x="{MARGIN + w / 2}" y="{HEIGHT - 12}" text-anchor="middle">wall time (warm)</text>'
-        f'<text x="14" y="{MARGIN + h / 2}" transform="rotate(-90 14 {MARGIN + h / 2})" '
-        'text-anchor="middle">Delta E mean</text>'
-    )
-    names = sorted({r["renderer"] for r in pts}, key=list(_COLOURS).index)
-    for i, name in enumerate(names):
-        colour = _COLOURS.get(name, "#333")
+    series = []
+    for i, name in enumerate(sorted({r["renderer"] for r in pts}, key=_order)):
         line = sorted((r for r in pts if r["renderer"] == name), key=lambda r: r["seconds"])
-        coords = " ".join(f"{sx(r['seconds']):.1f},{sy(r['delta_e_mean']):.1f}" for r in line)
-        out.append(
-            f'<polyline points="{coords}" fill="none" stroke="{colour}" stroke-width="1.5"/>'
-        )
-        for r in line:
-            out.append(
-                f'<circle cx="{sx(r["seconds"]):.1f}" cy="{sy(r["delta_e_mean"]):.1f}" r="2.5" '
-                f'fill="{colour}"><title>{escape(name)} {r["spp"]} spp</title></circle>'
+        xy = [(sx(r["seconds"]), sy(r["delta_e_mean"])) for r in line]
+        series.append(
+            Series(
+                name=name,
+                colour=_COLOURS.get(name, _OTHER_COLOUR),
+                points=" ".join(f"{x:.1f},{y:.1f}" for x, y in xy),
+                dots=tuple(
+                    (x, y, f"{name} {r['spp']} spp") for (x, y), r in zip(xy, line, strict=True)
+                ),
+                legend_y=MARGIN + 12 + 13 * i,
             )
-        ly = MARGIN + 12 + 13 * i
-        out.append(
-            f'<line x1="{MARGIN + 8}" y1="{ly - 4}" x2="{MARGIN + 24}" y2="{ly - 4}" '
-            f'stroke="{colour}" stroke-width="2"/>'
-            f'<text x="{MARGIN + 28}" y="{ly}">{escape(name)}</text>'
         )
-    out.append("</svg>")
-    return "".join(out)
+    return TimeErrorPlot(
+        title=title,
+        width=WIDTH,
+        height=HEIGHT,
+        frame=(MARGIN, MARGIN, w, h),
+        x_ticks=tuple((sx(10.0**k), f"1e{k} s") for k in range(x0, x1 + 1)),
+        y_ticks=tuple((sy(10.0**k), f"1e{k}") for k in range(y0, y1 + 1)),
+        targets=tuple((sy(t), f"dE {t}") for t in targets if t > 0),
+        series=tuple(series),
+    )

@@ -6,6 +6,12 @@ results.json, and images/ with each scene's two renders, its Delta E and SSIM
 maps and a zoom on its worst region, named by the scene's id
 (`harness.scene_ids`). The folder is built under a temporary name and renamed
 into place, so an old report is replaced whole or not at all.
+
+Every string on the page comes from a file someone else wrote (a scene, a
+bench record, a hard-case table), so the page is built by Jinja2 with
+autoescape and no `|safe` on any of it, and control characters (newlines,
+terminal escapes) are shown as escapes instead of reaching the page raw. The
+page embeds no JSON data in a script: the only script is templates/report.js.
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ import base64
 import io
 import json
 import os
+import re
 import shutil
 import tempfile
 from dataclasses import asdict
@@ -193,8 +200,30 @@ def _bench_plots(bench: dict | None) -> list[dict] | None:
     return bench_plots(bench)
 
 
+# Control characters but newline and tab: shown as escapes wherever text is rendered.
+_CONTROLS = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+# Also newline and tab: for the text of one line (a title, a path, a failure).
+_LINE_CONTROLS = re.compile(r"[\x00-\x1f\x7f-\x9f]")
+
+
+def _escape_controls(text: str, pattern: re.Pattern = _CONTROLS) -> str:
+    """`text` with each character `pattern` matches written as a Python escape (\\x1b, \\n)."""
+    return pattern.sub(lambda m: repr(m.group())[1:-1], text)
+
+
+def _visible(value):
+    """Jinja2's finalize: every rendered string with its control characters visible.
+
+    Markup (text already escaped, or our own CSS and JavaScript) stays Markup:
+    the escapes add no markup.
+    """
+    if isinstance(value, str):
+        return type(value)(_escape_controls(value)) if _CONTROLS.search(value) else value
+    return value
+
+
 def render_html(report: Report) -> str:
-    """The page, with every string from a scene file escaped by Jinja2's autoescape."""
+    """The page: every string escaped by Jinja2's autoescape, control characters made visible."""
     import jinja2
 
     env = jinja2.Environment(
@@ -203,7 +232,9 @@ def render_html(report: Report) -> str:
         undefined=jinja2.StrictUndefined,
         trim_blocks=True,
         lstrip_blocks=True,
+        finalize=_visible,
     )
+    env.filters["line"] = lambda text: _escape_controls(str(text), _LINE_CONTROLS)
     env.filters["num"] = lambda x, fmt="%.4f": "n/a" if x is None else fmt % x
     # Hard-case figures: numbers, None (not measured) or a string such as "inf".
     env.filters["figure"] = lambda x: (

@@ -70,6 +70,6 @@ class Report:
     delta_e_scale_max: float
     ssim_scale_min: float
     # The other inputs, each None when not run (no file named; `harness.report_inputs`).
-    bench: list[dict] | None = None  # per bench scene: plot (SVG) and headlines
+    bench: list[dict] | None = None  # per bench scene: plot (harness.plots) and headlines
     bench_specialisations: list[dict] | None = None  # on/off timings
     hard_cases: dict | None = None  # the hard-case table (harness.hardcases JSON)

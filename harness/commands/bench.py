@@ -17,7 +17,7 @@ from ..bench import (
 )
 from ..cpu_steal import cpu_ticks, steal_fraction
 from ..errors import UsageError
-from ..plots import time_error_svg
+from ..plots import time_error_plot
 from ..results import SCHEMA, SCHEMA_VERSION, environment, finite_json, write_json
 
 
@@ -97,11 +97,11 @@ def _headlines(scene: dict) -> list[tuple[str, str]]:
 
 
 def bench_plots(record: dict) -> list[dict]:
-    """Per scene: an inline SVG time-against-error plot and its headline figures."""
+    """Per scene: its time-against-error plot (None: nothing to plot) and headline figures."""
     return [
         {
             "title": s["title"],
-            "svg": time_error_svg(s["title"], s["runs"], TARGET_ERRORS),
+            "plot": time_error_plot(s["title"], s["runs"], TARGET_ERRORS),
             "headlines": _headlines(s),
         }
         for s in record["bench"]["scenes"]

@@ -1,12 +1,14 @@
 """The report in real headless Chromium (Debian's chromium and chromium-driver, via Selenium)."""
 
+import json
 import shutil
 
 import pytest
 
 from harness.report import write_report
+from harness.report_inputs import read_report_inputs
 
-from .report_fixture import HOSTILE_TITLE, synthetic_suite
+from .report_fixture import HOSTILE_TITLE, synthetic_suite, write_bench, write_hard_cases
 
 webdriver = pytest.importorskip("selenium.webdriver")
 
@@ -21,6 +23,19 @@ if not (CHROMIUM and DRIVER):
     pytest.skip("chromium or chromedriver not installed", allow_module_level=True)
 
 
+def _hostile_inputs(folder):
+    """A bench record and a hard-case table whose names carry the hostile title."""
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        record = write_bench(monkeypatch)
+    record["bench"]["scenes"][0]["title"] = HOSTILE_TITLE
+    record["bench"]["scenes"][0]["runs"][0]["renderer"] = HOSTILE_TITLE
+    (folder / "bench.json").write_text(json.dumps(record))
+    table = json.loads(write_hard_cases(folder / "hard-cases.json").read_text())
+    table["cases"][0]["setup"] = table["columns"][0] = HOSTILE_TITLE
+    (folder / "hard-cases.json").write_text(json.dumps(table))
+    return read_report_inputs(folder / "bench.json", folder / "hard-cases.json")
+
+
 @pytest.fixture(scope="module")
 def ids():
     return [s["id"] for s in synthetic_suite()[1]["scenes"]]
@@ -33,7 +48,8 @@ def page(tmp_path_factory):
 
     out = tmp_path_factory.mktemp("report") / "report"
     suite, record = synthetic_suite()
-    index = write_report(suite, record, out)
+    inputs = _hostile_inputs(tmp_path_factory.mktemp("inputs"))
+    index = write_report(suite, record, out, inputs=inputs)
     options = Options()
     options.binary_location = CHROMIUM
     for arg in (
@@ -95,6 +111,15 @@ def test_hostile_title_stays_text(page, ids):
     assert "<script>" in heading and "onerror" in heading
     assert page.execute_script("return window.__pwned === undefined;")
     assert HOSTILE_TITLE.startswith("<script>")
+
+
+def test_hostile_bench_and_hard_case_names_stay_text(page):
+    assert HOSTILE_TITLE in page.find_element("css selector", "#bench figcaption").text
+    assert HOSTILE_TITLE in page.find_element("css selector", "#bench svg").text
+    assert HOSTILE_TITLE in page.find_element("css selector", "#hard-cases thead").text
+    assert HOSTILE_TITLE in page.find_element("css selector", "#hard-cases td.setup").text
+    assert page.execute_script("return document.scripts.length;") == 1
+    assert page.execute_script("return window.__pwned === undefined;")
 
 
 def test_search_filters_by_scene_name(page):
