@@ -8,7 +8,7 @@ Load a scene, render it, query rays:
 >>> tracer.write_image(result.image, "out.png")  # doctest: +SKIP
 """
 
-from .errors import SceneError
+from .errors import OutputError, SceneError
 from .faults import FAULTS
 from .image_io import read_image, write_image
 from .intersect import Hits, bounce_query, intersect, shadow_query
@@ -28,6 +28,7 @@ __all__ = [
     "NUMERICS",
     "PRIMITIVE_KINDS",
     "Hits",
+    "OutputError",
     "Plan",
     "RenderResult",
     "Scene",

@@ -17,3 +17,17 @@ class SceneError(ValueError):
         self.message = message
         where = f"{self.file}: {key}" if key else self.file
         super().__init__(f"{where}: {message}")
+
+
+class OutputError(OSError):
+    """An output that cannot or must not be written: a folder, an input, a full disk.
+
+    ``str(err)`` is the one line a user sees: ``option path: reason``. It is an
+    OSError, so callers of the Python API that caught the plain OSError still do.
+    """
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+
+    def __str__(self) -> str:
+        return str(self.args[0])
