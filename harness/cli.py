@@ -288,7 +288,9 @@ def _user_error(err: BaseException) -> bool:
     Asked of the loaded modules only: an error during their import is no user error.
     """
     errors = sys.modules.get("tracer.errors")
-    if isinstance(err, UsageError) or (errors and isinstance(err, errors.SceneError)):
+    if isinstance(err, UsageError) or (
+        errors and isinstance(err, (errors.SceneError, errors.OutputError))
+    ):
         return True
     variant = sys.modules.get("reference.variant")
     return variant is not None and isinstance(err, variant.ReferenceUnavailable)

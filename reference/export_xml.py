@@ -9,14 +9,14 @@ Mitsuba; otherwise it names the project's Python plugin `whitted_ref`, which
 must be registered (`reference.integrator.register()`) before loading. Load
 it with ``mi.load_file(path, optimize=False)``: the default optimisation merges
 meshes that share a BSDF into one shape with an empty id, which `whitted_ref`
-refuses (it cannot name that shape's primitive kind). Every file is written to
-a temporary name and moved into place.
+refuses (it cannot name that shape's primitive kind). Every file is built in
+memory and checked first (none may be an input of the scene: its TOML or a
+mesh file), then written to a temporary name and moved into place.
 """
 
 from __future__ import annotations
 
 import os
-import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -25,6 +25,8 @@ import numpy as np
 
 from reference.convert import MeshData, scene_to_dict, whitted_dict
 from reference.variant import choose_variant
+from tracer.atomic import write_bytes_atomic
+from tracer.outputs import check_output, scene_inputs
 from tracer.scene import Scene
 
 XML_VERSION = "3.0.0"
@@ -87,8 +89,8 @@ def _plugin(parent: ET.Element, key: str, spec: dict, top: bool) -> None:
             _property(element, name, value, top=False)
 
 
-def write_ply(path: Path, vertices: np.ndarray, faces: np.ndarray) -> None:
-    """Write a binary little-endian PLY (float xyz, int vertex_indices), atomically."""
+def ply_bytes(vertices: np.ndarray, faces: np.ndarray) -> bytes:
+    """A binary little-endian PLY (float xyz, int vertex_indices)."""
     header = (
         "ply\nformat binary_little_endian 1.0\n"
         f"element vertex {len(vertices)}\n"
@@ -99,18 +101,7 @@ def write_ply(path: Path, vertices: np.ndarray, faces: np.ndarray) -> None:
     rows = np.zeros(len(faces), dtype=[("n", "u1"), ("v", "<i4", (3,))])
     rows["n"], rows["v"] = 3, faces
     body = np.ascontiguousarray(vertices, dtype="<f4").tobytes() + rows.tobytes()
-    _write_atomic(path, header.encode("ascii") + body)
-
-
-def _write_atomic(path: Path, data: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    return header.encode("ascii") + body
 
 
 def exported_integrator(scene: Scene) -> dict:
@@ -120,7 +111,9 @@ def exported_integrator(scene: Scene) -> dict:
     return STOCK_PATH
 
 
-def export_xml(scene: Scene, path: str | os.PathLike, spp: int | None = None) -> Path:
+def export_xml(
+    scene: Scene, path: str | os.PathLike, spp: int | None = None, option: str | None = None
+) -> Path:
     """Write `scene` as Mitsuba XML to `path`, meshes as PLY files beside it.
 
     Parameters
@@ -131,6 +124,8 @@ def export_xml(scene: Scene, path: str | os.PathLike, spp: int | None = None) ->
         The XML file to write; PLY files are named `<stem>_<shape id>.ply`.
     spp
         Samples per pixel in the sampler; default `scene.render.spp`.
+    option
+        The command-line option that named `path`, for error messages.
 
     Returns
     -------
@@ -143,11 +138,11 @@ def export_xml(scene: Scene, path: str | os.PathLike, spp: int | None = None) ->
     """
     choose_variant(mi.variant())
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    files: dict[Path, bytes] = {}  # every file, built before any is written
 
     def ply_shape(data: MeshData, bsdf: dict) -> dict:
         name = f"{path.stem}_{data.shape_id}.ply"
-        write_ply(path.parent / name, data.vertices, data.faces)
+        files[path.parent / name] = ply_bytes(data.vertices, data.faces)
         return {"type": "ply", "filename": name, "face_normals": True, "bsdf": bsdf}
 
     spp = int(spp or scene.render.spp)
@@ -174,5 +169,10 @@ def export_xml(scene: Scene, path: str | os.PathLike, spp: int | None = None) ->
         if key != "type":
             _property(root, key, value, top=True)
     ET.indent(root)
-    _write_atomic(path, ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n")
+    files[path] = ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
+    inputs = scene_inputs(scene)
+    for target in files:
+        check_output(target, inputs, option)
+    for target, data in files.items():  # the XML last: it names the PLY files
+        write_bytes_atomic(target, data, option)
     return path

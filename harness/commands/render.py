@@ -9,6 +9,7 @@ import numpy as np
 
 import tracer
 from tracer.image_io import check_image_path
+from tracer.outputs import check_output, refuse_inputs, scene_inputs
 
 from ..errors import UsageError
 from ..progress import Progress
@@ -32,7 +33,8 @@ def render_scene(
 ) -> Path:
     """Render `scene_path` into `output` (.png, .exr or .npy); returns the output path.
 
-    Nothing is written unless the render completes (the file is renamed into place).
+    Nothing is written unless the render completes (the file is renamed into place);
+    an output that is one of the run's inputs, or cannot be written, is refused first.
     Past `timeout` seconds of rendering, `tracer.render.RenderTimeout` is raised.
     """
     if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
@@ -43,9 +45,11 @@ def render_scene(
         raise UsageError(str(err)) from None
     if renderer not in RENDERERS:
         raise UsageError(f"--renderer: expected one of {', '.join(RENDERERS)}, got '{renderer}'")
+    refuse_inputs(out, [scene_path], "-o")
     scene = tracer.load_scene(scene_path, allow_outside=allow_outside)
     if numerics not in tracer.NUMERICS:
         raise UsageError(f"--numerics: expected one of {', '.join(tracer.NUMERICS)}")
+    check_output(out, scene_inputs(scene), "-o")  # before the render, not after it
     cam = scene.camera
     print(f"rendering {scene_path} ({cam.width}x{cam.height}, {renderer})", flush=True)
     if explain and renderer == "tracer":

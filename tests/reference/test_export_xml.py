@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -96,3 +97,60 @@ def test_default_load_merges_meshes_and_the_integrator_says_so(tmp_path, variant
     with pytest.raises(ValueError, match="optimize=False"):
         merged.integrator()._prepare(merged)  # what mi.render(merged) runs first
     assert "" not in [s.id() for s in mi.load_file(str(path), optimize=False).shapes()]
+
+
+TINY_MESH_SCENE = """
+[scene]
+title = "t"
+features = ["mesh"]
+[camera]
+position = [0, 0, -5]
+look_at = [0, 0, 0]
+fov = 40
+width = 8
+height = 6
+[render]
+spp = 4
+[materials.m]
+color = [0.5, 0.5, 0.5]
+[[lights]]
+position = [0, 0, -5]
+intensity = 10.0
+[[objects]]
+type = "mesh"
+file = "MESH"
+material = "m"
+"""
+
+
+def _mesh_scene(folder: Path, mesh_name: str) -> tuple[Path, Path]:
+    from harness.meshgen import write_mesh
+
+    mesh = write_mesh(folder / mesh_name, np.eye(3), np.array([[0, 1, 2]], dtype=np.int32))
+    scene = folder / "x.toml"
+    scene.write_text(TINY_MESH_SCENE.replace("MESH", mesh_name))
+    return scene, mesh
+
+
+def test_export_never_overwrites_a_mesh_input_with_its_ply(tmp_path, variant, capsys):
+    from harness.cli import main
+
+    scene, mesh = _mesh_scene(tmp_path, "x_obj000_mesh.ply")  # the name the PLY would get
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    assert main(["export", str(scene), "-o", str(tmp_path / "x.xml")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{mesh}: is an input of this run" in err
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
+
+
+def test_exported_files_follow_the_umask(tmp_path, variant):
+    from harness.cli import main
+
+    scene, _ = _mesh_scene(tmp_path, "m.ply")
+    old = os.umask(0o022)
+    try:
+        assert main(["export", str(scene), "-o", str(tmp_path / "out" / "x.xml")]) == 0
+    finally:
+        os.umask(old)
+    modes = {p.name: p.stat().st_mode & 0o777 for p in (tmp_path / "out").iterdir()}
+    assert modes == {"x.xml": 0o644, "x_obj000_mesh.ply": 0o644}
