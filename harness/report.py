@@ -4,8 +4,9 @@
 network, a little plain JavaScript for the slider, filters and keys),
 results.json, and images/ with each scene's two renders, its Delta E and SSIM
 maps and a zoom on its worst region, named by the scene's id
-(`harness.scene_ids`). The folder is built under a temporary name and renamed
-into place, so an old report is replaced whole or not at all.
+(`harness.scene_ids`). The folder is a claimed output folder
+(`harness.output_dir`): files of others in it are refused, never replaced, and
+each file is written atomically.
 
 Every string on the page comes from a file someone else wrote (a scene, a
 bench record, a hard-case table), so the page is built by Jinja2 with
@@ -19,15 +20,13 @@ from __future__ import annotations
 import base64
 import io
 import json
-import os
 import re
-import shutil
-import tempfile
 from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
 
+from tracer.errors import OutputError
 from tracer.image_io import srgb_encode
 
 from .colormap import (
@@ -38,6 +37,7 @@ from .colormap import (
     ssim_heatmap,
 )
 from .conform import SceneResult, SuiteResult
+from .output_dir import OutputFolder, claim_folder
 from .report_data import MatrixCell, MetricRow, Report, ScenePage
 from .report_inputs import ReportInputs
 
@@ -192,6 +192,10 @@ def build_report(
     )
 
 
+# The name the report's files carry in the folder's manifest.
+REPORT_WRITER = "tracer conform --report"
+
+
 def _bench_plots(bench: dict | None) -> list[dict] | None:
     if bench is None:
         return None
@@ -248,39 +252,34 @@ def render_html(report: Report) -> str:
 def write_report(
     suite: SuiteResult,
     record: dict,
-    out_dir: Path,
+    out_dir: Path | OutputFolder,
     failures_only: bool = False,
     inputs: ReportInputs | None = None,
 ) -> Path:
-    """Write the report folder `out_dir` whole; returns the path of its index.html.
+    """Write the report into the output folder `out_dir`; returns the path of its index.html.
 
     `inputs` are the bench record and the hard-case table named on the command
     line (`harness.report_inputs`); a section with no input says "not run".
-    Nothing else in `out_dir` is read. A named input file that lies in
-    `out_dir` is kept there.
+    Nothing else in `out_dir` is read. The folder is claimed
+    (`harness.output_dir`): a folder holding files no tracer command wrote is
+    refused. Each file is written atomically, index.html last; this command's
+    files of an older report that are not rewritten are removed, and files of
+    other tracer commands there (a hard-case table) stay.
     """
-    out_dir = Path(out_dir)
+    folder = out_dir if isinstance(out_dir, OutputFolder) else claim_folder(out_dir, "--report")
     inputs = inputs or ReportInputs()
-    kept = [p for p in inputs.files if p.parent.resolve() == out_dir.resolve()]
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
-    try:
-        (tmp / "images").mkdir()
-        report = build_report(
-            suite, record, tmp / "images", failures_only, inputs.bench, inputs.hard_cases
-        )
-        for path in kept:
-            shutil.copy2(path, tmp / path.name)
-        (tmp / "index.html").write_text(render_html(report), encoding="utf-8")
-        (tmp / "results.json").write_text(json.dumps(record, indent=1, allow_nan=False))
-        old = None
-        if out_dir.exists():
-            old = out_dir.with_name(f".{out_dir.name}.old.{os.getpid()}")
-            os.replace(out_dir, old)
-        os.replace(tmp, out_dir)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    with folder.staging() as staging:
+        try:
+            report = build_report(
+                suite, record, staging, failures_only, inputs.bench, inputs.hard_cases
+            )
+            (staging / "results.json").write_text(json.dumps(record, indent=1, allow_nan=False))
+            (staging / "index.html").write_text(render_html(report), encoding="utf-8")
+        except OSError as err:
+            raise OutputError(f"{folder.label}: cannot write: {err.strerror}") from None
+        staged = {f"images/{p.name}": p for p in sorted(staging.glob("*.png"))}
+        staged["results.json"] = staging / "results.json"
+        staged["index.html"] = staging / "index.html"  # last: it names the others
+        folder.install(staged, REPORT_WRITER)
+    folder.remove_stale(REPORT_WRITER, staged)
     return out_dir / "index.html"

@@ -19,13 +19,16 @@ import subprocess
 from dataclasses import asdict
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import tracer
 from tracer.atomic import write_bytes_atomic
 
 from .conform import SceneResult, SuiteResult
 from .scene_ids import scene_ids
+
+if TYPE_CHECKING:
+    from .output_dir import OutputFolder
 
 SCHEMA = "whitted-harness-results"
 SCHEMA_VERSION = 1
@@ -142,6 +145,16 @@ def conform_record(suite: SuiteResult) -> dict[str, Any]:
     )
 
 
-def write_json(record: dict[str, Any], path: str | Path) -> Path:
-    """Write `record` atomically (temporary name, then rename)."""
-    return write_bytes_atomic(path, json.dumps(record, indent=1, allow_nan=False).encode())
+def write_json(
+    record: dict[str, Any], path: str | Path, folder: OutputFolder | None = None
+) -> Path:
+    """Write `record` atomically (temporary name, then rename), through `folder` if given.
+
+    `folder` is the claimed output folder `path` lies in (`harness.output_dir.folder_of`):
+    the file is then recorded in its manifest.
+    """
+    data = json.dumps(record, indent=1, allow_nan=False).encode()
+    if folder is None:
+        return write_bytes_atomic(path, data, "--json")
+    folder.write_files({Path(path).name: data}, "tracer --json")
+    return Path(path)

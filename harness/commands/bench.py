@@ -7,6 +7,9 @@ from collections.abc import Sequence
 from datetime import UTC, datetime
 from pathlib import Path
 
+import tracer
+from tracer.outputs import refuse_inputs, scene_inputs
+
 from ..bench import (
     BENCH_SCENES,
     SPPS,
@@ -17,6 +20,7 @@ from ..bench import (
 )
 from ..cpu_steal import cpu_ticks, steal_fraction
 from ..errors import UsageError
+from ..output_dir import OutputFolder, claim_folder, folder_of
 from ..plots import time_error_plot
 from ..results import SCHEMA, SCHEMA_VERSION, environment, finite_json, write_json
 
@@ -108,6 +112,19 @@ def bench_plots(record: dict) -> list[dict]:
     ]
 
 
+def _claim_outputs(
+    paths: Sequence[Path], json_path: str | Path | None, report: str | Path | None
+) -> tuple[OutputFolder | None, OutputFolder | None]:
+    """The report folder claimed and the JSON output checked, both against the inputs."""
+    inputs = [f for p in paths for f in scene_inputs(tracer.load_scene(p))]
+    folder = claim_folder(report, "--report") if report else None
+    json_folder = None
+    if json_path:
+        refuse_inputs(json_path, inputs, "--json")
+        json_folder = folder_of(json_path, "--json")
+    return folder, json_folder
+
+
 def run_bench(
     scenes: Sequence[str | Path] = (),
     spps: Sequence[int] = SPPS,
@@ -119,6 +136,7 @@ def run_bench(
     for p in paths:
         if not p.is_file():
             raise UsageError(f"{p}: no such scene file")
+    folder, json_folder = _claim_outputs(paths, json_path, report)  # before any render
     start = time.perf_counter()
     ticks = cpu_ticks()
     records = []
@@ -159,9 +177,9 @@ def run_bench(
     }
     record = finite_json(record)
     if json_path:
-        write_json(record, json_path)
-    if report:
-        write_json(record, Path(report) / "bench.json")
+        write_json(record, json_path, json_folder)
+    if folder is not None:
+        write_json(record, folder.path / "bench.json", folder)
         print(
             f"bench results: {Path(report) / 'bench.json'}"
             " (tracer conform --report DIR --bench FILE shows them)"

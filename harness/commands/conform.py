@@ -14,6 +14,7 @@ from pathlib import Path
 from traceback import format_exc
 
 import tracer
+from tracer.outputs import refuse_inputs, scene_inputs
 from tracer.render import RenderTimeout
 
 from ..conform import (
@@ -25,6 +26,7 @@ from ..conform import (
     select_scenes,
 )
 from ..errors import BadInputs, UsageError
+from ..output_dir import OutputFolder, claim_folder, folder_of
 from ..results import conform_record, write_json
 from ..workers import run_in_worker, start_worker, stop_workers
 
@@ -121,6 +123,21 @@ def _run_parallel(tasks: list[Task], jobs: int, on_outcome: Callable) -> None:
     pool.shutdown()
 
 
+def _claim_outputs(
+    scenes: Sequence[tracer.Scene], report: str | Path | None, json_path: str | Path | None
+) -> tuple[OutputFolder | None, OutputFolder | None]:
+    """The report folder claimed and the JSON output checked, both against the inputs."""
+    inputs = [f for s in scenes for f in scene_inputs(s)]
+    folder = claim_folder(report, "--report") if report is not None else None
+    json_folder = None
+    if json_path:
+        refuse_inputs(json_path, inputs, "--json")
+        if folder is not None and Path(json_path).absolute().parent == folder.path.absolute():
+            raise UsageError(f"--json {json_path}: the --report folder has results.json already")
+        json_folder = folder_of(json_path, "--json")
+    return folder, json_folder
+
+
 def run_conform(
     scenes: Sequence[str | Path] = (),
     feature: str | None = None,
@@ -163,6 +180,7 @@ def run_conform(
         raise UsageError(str(err)) from None
     if not selected:
         raise UsageError("no scenes selected")
+    folder, json_folder = _claim_outputs(selected, report, json_path)  # before any render
     keep = report is not None
     tasks = [
         (s.path, tuple(faults), refresh, variant, keep, allow_outside, scene_timeout)
@@ -188,10 +206,10 @@ def run_conform(
     _print_summary(suite)
     record = conform_record(suite)
     if json_path:
-        write_json(record, json_path)
-    if report is not None:
+        write_json(record, json_path, json_folder)
+    if folder is not None:
         from ..report import write_report
 
-        index = write_report(suite, record, Path(report), failures_only, inputs)
+        index = write_report(suite, record, folder, failures_only, inputs)
         print(f"report: {index}")
     return suite

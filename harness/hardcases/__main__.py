@@ -10,6 +10,10 @@ import argparse
 import sys
 from collections.abc import Sequence
 
+from tracer.errors import OutputError
+
+from ..errors import UsageError
+from ..output_dir import folder_of
 from .registry import run_all
 from .table import format_header, format_row, format_table, write_table
 
@@ -19,6 +23,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--json", metavar="PATH", help="write the table as JSON here")
     parser.add_argument("--no-mitsuba", action="store_true", help="skip the Mitsuba column")
     args = parser.parse_args(argv)
+    if args.json:
+        try:
+            folder_of(args.json, "--json")  # checked before measuring
+        except (UsageError, OutputError) as err:
+            print(f"{parser.prog}: error: {err}", file=sys.stderr)
+            return 2
     try:
         print(format_header(), flush=True)
         run = run_all(

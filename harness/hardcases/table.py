@@ -7,10 +7,9 @@ import math
 from pathlib import Path
 from typing import Any
 
-from tracer.atomic import write_bytes_atomic
-
 from ..json_input import read_json_input
 from ..json_shape import Bool, Const, Either, Int, ListOf, MapOf, Null, Num, Obj, Str, nullable
+from ..output_dir import write_output_file
 from .record import COLUMNS, CaseRecord
 from .registry import Run
 
@@ -60,12 +59,18 @@ def table_record(run: Run) -> dict[str, Any]:
     }
 
 
+# The name the table carries in an output folder's manifest.
+TABLE_WRITER = "python -m harness.hardcases --json"
+
+
 def write_table(run: Run, path: str | Path) -> Path:
-    """Write the run's JSON to `path` atomically (whole or not at all)."""
-    path = Path(path)
+    """Write the run's JSON to `path` atomically (whole or not at all).
+
+    Into a report folder (absent, empty, or with a manifest) it is recorded in
+    the folder's manifest, so `tracer conform --report` accepts the folder after it.
+    """
     text = json.dumps(table_record(run), indent=2, allow_nan=False) + "\n"
-    write_bytes_atomic(path, text.encode())
-    return path
+    return write_output_file(path, text.encode(), TABLE_WRITER, "--json")
 
 
 def read_table(path: str | Path) -> dict[str, Any]:

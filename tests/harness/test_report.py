@@ -42,16 +42,23 @@ def test_scene_text_is_escaped(tmp_path):
     assert html.count("<script>") == 1  # ours alone
 
 
-def test_write_report_replaces_the_folder_whole(tmp_path):
+def test_write_report_replaces_its_own_files(tmp_path):
     suite, record = synthetic_suite()
     out = tmp_path / "report"
-    out.mkdir()
-    (out / "stale.txt").write_text("old")
-    index = write_report(suite, record, out)
-    assert index.exists() and not (out / "stale.txt").exists()
+    write_report(suite, record, out)
+    stale = out / "images" / "good-scene.tracer.png"
+    assert stale.exists()
+    index = write_report(suite, record, out, failures_only=True)  # good-scene left out
+    assert index.exists() and not stale.exists()
     results = json.loads((out / "results.json").read_text())
     assert results["schema"] == SCHEMA and results["schema_version"] == SCHEMA_VERSION
     assert [p.name for p in tmp_path.iterdir()] == ["report"]  # no temporary left
+    assert sorted(p.name for p in out.iterdir()) == [
+        ".tracer-manifest.json",
+        "images",
+        "index.html",
+        "results.json",
+    ]
 
 
 def test_hard_case_table_is_shown_and_escaped(tmp_path):

@@ -1,0 +1,229 @@
+"""Output folders: a folder the tool writes is claimed only when it holds nothing of others.
+
+A folder is accepted when it is absent or empty, or when every file in it (in
+its subfolders too) is listed in its manifest `.tracer-manifest.json` with the
+size and sha256 a tracer command wrote; the tool's own temporaries (see
+`tracer.atomic`) are accepted too, and empty subfolders. Anything else, a file
+given as the folder included, is refused with one line naming the folder and
+one such file (a `UsageError`: exit 2). The manifest records, per file, the
+command that wrote it, so a command replaces and removes only its own files.
+
+A file is installed in three steps that each leave the folder claimable when
+interrupted: its data is written into a staging folder of the tool's naming,
+the manifest is rewritten to accept both its old and new contents, the file is
+renamed into place, and the manifest is rewritten with the new contents only.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import stat
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+from tracer.atomic import (
+    check_writable,
+    file_mode,
+    is_temporary,
+    quote,
+    sweep_stale,
+    temporary_folder,
+    write_bytes_atomic,
+)
+from tracer.errors import OutputError
+
+from .errors import UsageError
+
+MANIFEST = ".tracer-manifest.json"
+SCHEMA = "tracer-manifest"
+SCHEMA_VERSION = 1
+
+
+def _version(path: Path) -> list:
+    """[size, sha256] of a file's bytes, as the manifest lists them."""
+    return [path.stat().st_size, hashlib.sha256(path.read_bytes()).hexdigest()]
+
+
+class OutputFolder:
+    """A claimed output folder and its manifest (relative POSIX path -> entry)."""
+
+    def __init__(self, path: Path, option: str, files: dict[str, dict]) -> None:
+        self.path = path
+        self.option = option
+        self.files = files
+
+    @property
+    def label(self) -> str:
+        return f"{self.option} {quote(self.path)}"
+
+    def _save(self) -> None:
+        record = {"schema": SCHEMA, "schema_version": SCHEMA_VERSION, "files": self.files}
+        text = json.dumps(record, indent=1, sort_keys=True) + "\n"
+        write_bytes_atomic(self.path / MANIFEST, text.encode(), self.option)
+
+    def write_files(self, files: Mapping[str, bytes], writer: str) -> list[Path]:
+        """Write `files` (relative path -> bytes) into the folder, in order; record them."""
+        with self.staging() as staging:
+            staged = {}
+            for i, (rel, data) in enumerate(files.items()):
+                staged[rel] = staging / str(i)
+                try:
+                    staged[rel].write_bytes(data)
+                except OSError as err:
+                    raise OutputError(f"{self.label}: cannot write: {err.strerror}") from None
+            return self.install(staged, writer)
+
+    def staging(self):
+        """A staging folder inside this one for files to `install` (removed on exit)."""
+        return temporary_folder(self.path, "staging")
+
+    def install(self, staged: Mapping[str, Path], writer: str) -> list[Path]:
+        """Rename staged files into place (in the mapping's order) and record them."""
+        versions = {rel: _version(src) for rel, src in staged.items()}
+        for rel, version in versions.items():
+            entry = self.files.get(rel, {"versions": []})
+            old = [v for v in entry["versions"] if v != version]
+            self.files[rel] = {"writer": writer, "versions": [*old, version]}
+        self._save()
+        targets = []
+        try:
+            for rel, src in staged.items():
+                target = self.path / rel
+                target.parent.mkdir(parents=True, exist_ok=True)
+                os.chmod(src, file_mode())
+                os.replace(src, target)
+                targets.append(target)
+        except OSError as err:
+            raise OutputError(f"{self.label}: cannot write: {err.strerror}") from None
+        for rel, version in versions.items():
+            self.files[rel] = {"writer": writer, "versions": [version]}
+        self._save()
+        return targets
+
+    def remove_stale(self, writer: str, keep: Iterable[str]) -> list[str]:
+        """Remove files `writer` wrote here before that are not in `keep`, if unchanged."""
+        keep = set(keep)
+        removed = []
+        for rel, entry in sorted(self.files.items()):
+            if entry.get("writer") != writer or rel in keep:
+                continue
+            path = self.path / rel
+            if path.is_file() and not path.is_symlink():
+                if _version(path) not in entry["versions"]:
+                    continue  # changed by someone else since: not ours to remove
+                path.unlink()
+            del self.files[rel]
+            removed.append(rel)
+        if removed:
+            self._save()
+        return removed
+
+
+def _read_manifest(folder: Path, label: str) -> dict[str, dict]:
+    path = folder / MANIFEST
+    if not os.path.lexists(path):
+        return {}
+    bad = f"{label}: holds {MANIFEST} that is not a tracer manifest; use an empty or new folder"
+    if not stat.S_ISREG(os.lstat(path).st_mode):
+        raise UsageError(bad)
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        raise UsageError(bad) from None
+    files = record.get("files") if isinstance(record, dict) else None
+    if (
+        record.get("schema") != SCHEMA
+        or record.get("schema_version") != SCHEMA_VERSION
+        or not isinstance(files, dict)
+        or not all(
+            isinstance(e, dict) and isinstance(e.get("versions"), list) for e in files.values()
+        )
+    ):
+        raise UsageError(bad)
+    return files
+
+
+def _foreign(folder: Path, files: dict[str, dict], prefix: str = "") -> str | None:
+    """The first entry under `folder` that no tracer command wrote, or None."""
+    sweep_stale(folder)
+    for entry in sorted(os.scandir(folder), key=lambda e: e.name):
+        rel = prefix + entry.name
+        if (not prefix and entry.name == MANIFEST) or is_temporary(entry.name):
+            continue
+        if entry.is_dir(follow_symlinks=False):
+            found = _foreign(Path(entry.path), files, rel + "/")
+            if found is not None:
+                return found
+            continue
+        listed = files.get(rel)
+        if (
+            listed is None
+            or not entry.is_file(follow_symlinks=False)
+            or _version(Path(entry.path)) not in listed["versions"]
+        ):
+            return rel
+    return None
+
+
+def claim_folder(path: str | Path, option: str) -> OutputFolder:
+    """Claim `path` as an output folder (created when absent); UsageError when it is not ours.
+
+    Parameters
+    ----------
+    path
+        The folder.
+    option
+        The option that named it (``--report``), for the one-line error.
+    """
+    path = Path(path)
+    label = f"{option} {quote(path)}"
+    if os.path.lexists(path) and not path.is_dir():
+        raise UsageError(f"{label}: is a file, not a folder")
+    if not path.exists():
+        check_writable(path / MANIFEST, option)  # creates the folder, or says why it cannot
+    files = _read_manifest(path, label)
+    try:
+        found = _foreign(path, files)
+    except OSError as err:
+        raise UsageError(f"{label}: cannot read the folder: {err.strerror}") from None
+    if found is not None:
+        why = "changed since a tracer command wrote it" if found in files else "not in its manifest"
+        raise UsageError(
+            f"{label}: holds {quote(found)} ({why}); tracer writes only into an empty folder "
+            f"or one of its own"
+        )
+    check_writable(path / MANIFEST, option)
+    return OutputFolder(path, option, files)
+
+
+def _is_tracer_folder(folder: Path) -> bool:
+    if not folder.exists():
+        return True
+    if not folder.is_dir():
+        return False
+    return os.path.lexists(folder / MANIFEST) or not any(folder.iterdir())
+
+
+def folder_of(path: str | Path, option: str) -> OutputFolder | None:
+    """The claimed folder a file output goes into, or None when the folder is another's.
+
+    A file output (``--json``) into an absent or empty folder, or one with a
+    manifest, is recorded in that folder's manifest, so a report folder stays
+    claimable; into any other folder it is a plain file, checked writable here.
+    """
+    path = Path(path)
+    folder = claim_folder(path.parent, option) if _is_tracer_folder(path.parent) else None
+    check_writable(path, option)
+    return folder
+
+
+def write_output_file(path: str | Path, data: bytes, writer: str, option: str) -> Path:
+    """Write one file output atomically, through its folder's manifest where `folder_of` says."""
+    path = Path(path)
+    folder = folder_of(path, option)
+    if folder is None:
+        return write_bytes_atomic(path, data, option)
+    folder.write_files({path.name: data}, writer)
+    return path

@@ -1,0 +1,85 @@
+"""Output folders: claimed only when empty or the tool's own, by their manifest."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from harness import output_dir
+from harness.cli import main
+from harness.commands import bench, conform
+from harness.errors import UsageError
+from harness.output_dir import MANIFEST, claim_folder
+
+from .report_fixture import scene_result
+
+SCENE = Path(__file__).parents[2] / "scenes" / "sphere-one-light.toml"
+
+
+@pytest.fixture
+def no_mitsuba(monkeypatch):
+    """conform's per-scene work replaced by a synthetic result: no renderer needed."""
+    monkeypatch.setattr(conform, "_run_one", lambda task: scene_result("sphere", "ok", False))
+
+
+def _tree(folder: Path) -> dict[str, tuple[bytes, int]]:
+    return {
+        str(p.relative_to(folder)): (p.read_bytes(), p.stat().st_mode)
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }
+
+
+def _listed(folder: Path) -> set[str]:
+    return set(json.loads((folder / MANIFEST).read_text())["files"])
+
+
+def test_absent_and_empty_folders_are_claimed(tmp_path):
+    (tmp_path / "empty").mkdir()
+    for name in ("absent", "empty"):
+        folder = claim_folder(tmp_path / name, "--report")
+        folder.write_files({"a.txt": b"1", "sub/b.txt": b"2"}, "test")
+        assert _listed(tmp_path / name) == {"a.txt", "sub/b.txt"}
+        claim_folder(tmp_path / name, "--report")  # its own files only: accepted again
+
+
+@pytest.mark.parametrize(
+    ("plant", "named"),
+    [
+        (lambda d: (d / "scene.toml").write_text("mine"), "scene.toml"),
+        (lambda d: (d / "sub").mkdir() or (d / "sub" / "notes").write_text("x"), "sub/notes"),
+        (lambda d: (d / "index.html").write_text("edited"), "index.html"),
+        (lambda d: (d / "link").symlink_to(SCENE), "link"),
+    ],
+    ids=["foreign-file", "foreign-in-subfolder", "listed-but-changed", "symlink"],
+)
+def test_a_folder_holding_files_of_others_is_refused_and_left_alone(tmp_path, plant, named):
+    folder = tmp_path / "out"
+    claim_folder(folder, "--report").write_files({"index.html": b"<p>", "b.json": b"{}"}, "t")
+    plant(folder)
+    before = _tree(folder)
+    with pytest.raises(UsageError) as err:
+        claim_folder(folder, "--report")
+    message = str(err.value)
+    assert message.startswith(f"--report {folder}: holds {named} (") and "\n" not in message
+    assert _tree(folder) == before
+
+
+def test_bench_report_appends_to_the_manifest(tmp_path, no_mitsuba, monkeypatch):
+    assert main(["conform", str(SCENE), "--report", str(tmp_path)]) == 0
+    record = {"schema": "x"}
+    monkeypatch.setattr(bench, "bench_scene", lambda *a: None)
+    monkeypatch.setattr(bench, "bench_record_scene", lambda b: record)
+    monkeypatch.setattr(bench, "_print_scene", lambda r: None)
+    monkeypatch.setattr(bench, "specialisation_runs", lambda: [])
+    assert main(["bench", str(SCENE), "--spp", "1", "--report", str(tmp_path)]) == 0
+    assert "bench.json" in _listed(tmp_path)
+    claim_folder(tmp_path, "--report")  # still the tool's own folder
+
+
+def test_the_manifest_must_be_ours(tmp_path):
+    (tmp_path / MANIFEST).symlink_to(SCENE)
+    with pytest.raises(UsageError, match="not a tracer manifest"):
+        output_dir.claim_folder(tmp_path, "--report")
