@@ -7,8 +7,10 @@ the Mitsuba version and variant, and `REFERENCE_CODE_VERSION`, a hash of this
 package's own source. Entries are written to a temporary file in the cache
 folder and moved into place with `os.replace`, so a reader sees a whole entry or
 none; two workers racing on one key both write the same image and either wins.
-Each entry stores a sha256 of its arrays; a damaged entry is reported with a
-warning and rendered again.
+Each entry stores a sha256 of its arrays and its metadata; a damaged entry is
+reported with a warning and rendered again. A cache folder that is a file,
+unwritable or full is one line naming `TRACER_CACHE_DIR` (an `OutputError`),
+checked before the render.
 
 | setting            | meaning                                  | default                  |
 |--------------------|------------------------------------------|--------------------------|
@@ -20,7 +22,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
 import warnings
 import zipfile
 from dataclasses import fields
@@ -31,11 +32,12 @@ import numpy as np
 
 from reference.render import ReferenceRender, render_reference
 from reference.variant import choose_variant
+from tracer.atomic import atomic_path, check_writable
 from tracer.scene import Mesh, Scene
 
 CACHE_ENV = "TRACER_CACHE_DIR"
 # Bump when the entry layout changes, so old entries are misses, not errors.
-ENTRY_FORMAT = 1
+ENTRY_FORMAT = 2
 _ARRAYS = ("image", "kinds", "shadowed", "reflected")
 _PACKAGE = Path(__file__).resolve().parent
 
@@ -95,11 +97,14 @@ def cache_key(scene: Scene, spp: int, seed: int, sampler: str, variant: str) -> 
     return digest.hexdigest()
 
 
-def _checksum(arrays: dict[str, np.ndarray]) -> str:
+def _checksum(arrays: dict[str, np.ndarray], meta: dict) -> str:
+    """sha256 over the arrays and every metadata entry but the checksum itself."""
     digest = hashlib.sha256()
     for name in _ARRAYS:
         a = np.ascontiguousarray(arrays[name])
         digest.update(f"{name}|{a.dtype.str}|{a.shape}|".encode() + a.tobytes())
+    covered = {k: v for k, v in meta.items() if k != "sha256"}
+    digest.update(b"meta|" + json.dumps(covered, sort_keys=True).encode())
     return digest.hexdigest()
 
 
@@ -107,18 +112,9 @@ def _write(path: Path, ref: ReferenceRender) -> None:
     arrays = {name: getattr(ref, name) for name in _ARRAYS}
     meta = {f.name: getattr(ref, f.name) for f in fields(ref) if f.name not in _ARRAYS}
     meta["from_cache"] = False
-    meta["sha256"] = _checksum(arrays)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem[:16], suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            np.savez(handle, meta=np.array(json.dumps(meta)), **arrays)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    meta["sha256"] = _checksum(arrays, meta)
+    with atomic_path(path, CACHE_ENV) as tmp, open(tmp, "wb") as handle:
+        np.savez(handle, meta=np.array(json.dumps(meta)), **arrays)
 
 
 class CorruptEntry(Exception):
@@ -132,7 +128,7 @@ def _read(path: Path) -> ReferenceRender:
             meta = json.loads(str(data["meta"]))
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
         raise CorruptEntry(f"{type(exc).__name__}: {exc}") from exc
-    if meta.pop("sha256", None) != _checksum(arrays):
+    if not isinstance(meta, dict) or meta.pop("sha256", None) != _checksum(arrays, meta):
         raise CorruptEntry("checksum mismatch")
     meta["from_cache"] = True
     return ReferenceRender(**arrays, **meta)
@@ -176,6 +172,7 @@ def cached_reference(
                 RuntimeWarning,
                 stacklevel=2,
             )
+    check_writable(path, CACHE_ENV)  # a cache folder that cannot take it: before the render
     ref = render_reference(scene, spp, seed, sampler, variant)
     _write(path, ref)
     return ref

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import dataclasses
+import errno
+import json
+import os
 import warnings
 
 import numpy as np
@@ -72,14 +75,23 @@ def _corrupt_tamper(path):
     np.savez(path, **arrays)
 
 
-@pytest.mark.parametrize("corrupt", [_corrupt_truncate, _corrupt_tamper])
+def _corrupt_metadata(path):
+    with np.load(path) as data:
+        arrays = {name: data[name] for name in data.files}
+    meta = json.loads(str(arrays["meta"]))
+    meta["seconds"] = meta["seconds"] + 100.0  # the arrays and the stored sha256 untouched
+    arrays["meta"] = np.array(json.dumps(meta))
+    np.savez(path, **arrays)
+
+
+@pytest.mark.parametrize("corrupt", [_corrupt_truncate, _corrupt_tamper, _corrupt_metadata])
 def test_corrupt_entry_is_detected_and_rendered_again(cache_dir, variant, corrupt):
     first = cached_reference(_scene(), spp=4)
     (entry,) = _entries(cache_dir)
     corrupt(entry)
     with pytest.warns(RuntimeWarning, match="corrupt reference cache entry"):
         again = cached_reference(_scene(), spp=4)
-    assert not again.from_cache and _same(first, again)
+    assert not again.from_cache and _same(first, again) and again.seconds != first.seconds + 100
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert cached_reference(_scene(), spp=4).from_cache  # repaired
@@ -152,3 +164,44 @@ def test_parallel_writers_of_one_key_leave_a_whole_entry(tmp_path):
         assert all(pool.map(_write_entry, [(str(tmp_path), i) for i in range(4)]))
     assert cache._read(tmp_path / "same-key.npz").kinds.sum() == 64
     assert [p.name for p in tmp_path.iterdir()] == ["same-key.npz"]
+
+
+def _forbid_reference_render(monkeypatch):
+    monkeypatch.setattr(cache, "render_reference", lambda *a, **k: pytest.fail("rendered first"))
+
+
+def test_a_cache_folder_that_is_a_file_is_one_line_before_the_render(tmp_path, monkeypatch):
+    from tracer.errors import OutputError
+
+    not_a_folder = tmp_path / "cache"
+    not_a_folder.write_text("mine")
+    monkeypatch.setenv(cache.CACHE_ENV, str(not_a_folder))
+    _forbid_reference_render(monkeypatch)
+    with pytest.raises(OutputError, match=f"^TRACER_CACHE_DIR .*: {not_a_folder} is a file"):
+        cached_reference(_scene(), spp=4, variant="scalar_rgb")
+    assert not_a_folder.read_text() == "mine"
+
+
+def test_an_unwritable_cache_folder_is_one_line_before_the_render(cache_dir, monkeypatch):
+    from tracer import atomic
+    from tracer.errors import OutputError
+
+    def denied(*args, **kwargs):
+        raise PermissionError(errno.EACCES, os.strerror(errno.EACCES))
+
+    monkeypatch.setattr(atomic.tempfile, "mkstemp", denied)  # root would write a 0555 folder
+    _forbid_reference_render(monkeypatch)
+    with pytest.raises(OutputError, match="^TRACER_CACHE_DIR .*: Permission denied$"):
+        cached_reference(_scene(), spp=4, variant="scalar_rgb")
+
+
+def test_a_full_cache_folder_is_one_line_and_leaves_no_temporary(cache_dir, monkeypatch):
+    from tracer.errors import OutputError
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(cache.np, "savez", full)
+    with pytest.raises(OutputError, match="^TRACER_CACHE_DIR .*: No space left on device$"):
+        cached_reference(_scene(), spp=4)
+    assert list(cache_dir.iterdir()) == []
