@@ -179,9 +179,15 @@ def claim_folder(path: str | Path, option: str) -> OutputFolder:
     """
     path = Path(path)
     label = f"{option} {quote(path)}"
-    if os.path.lexists(path) and not path.is_dir():
+    try:
+        found = stat.S_ISDIR(os.stat(path).st_mode)
+    except (FileNotFoundError, NotADirectoryError):
+        found = None
+    except OSError as err:
+        raise UsageError(f"{label}: {err.strerror}") from None
+    if found is False:
         raise UsageError(f"{label}: is a file, not a folder")
-    if not path.exists():
+    if found is None:
         check_writable(path / MANIFEST, option)  # creates the folder, or says why it cannot
     files = _read_manifest(path, label)
     try:
