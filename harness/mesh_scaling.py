@@ -23,8 +23,9 @@ import numpy as np
 
 import tracer
 from tracer import _core
-from tracer.atomic import write_bytes_atomic
+from tracer.atomic import check_writable, write_bytes_atomic
 from tracer.core_scene import build_core_scene
+from tracer.errors import OutputError
 
 from .meshgen import ply_bytes
 
@@ -134,6 +135,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--no-mitsuba", action="store_true")
     parser.add_argument("--json")
     args = parser.parse_args(argv)
+    if args.json:
+        try:
+            check_writable(args.json, "--json")  # before the minutes of measuring
+        except OutputError as err:
+            print(f"{parser.prog}: error: {err}", file=sys.stderr)
+            return 2
     rows = []
     print(f"{'triangles':>10s} {'build s':>8s} {'B/tri':>6s} {'render s':>9s} {'Mrays/s':>8s}"
           f" {'ns/ray':>7s} {'Mitsuba s':>9s}")  # fmt: skip
@@ -150,7 +157,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"whole process, {big['triangles']} triangles at {WIDTH}x{HEIGHT} {SPP} spp: "
           f"{big['process_seconds']:.1f} s, peak memory {big['peak_rss_mb']:.0f} MB")  # fmt: skip
     if args.json:
-        write_bytes_atomic(args.json, json.dumps({"rows": rows, "process": big}, indent=1).encode())
+        data = json.dumps({"rows": rows, "process": big}, indent=1).encode()
+        write_bytes_atomic(args.json, data, "--json")
     return 0
 
 
