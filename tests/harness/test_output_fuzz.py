@@ -7,8 +7,8 @@ link to the mesh; then it gives `render -o`, `conform --json` or
 overlong name, a name with a newline or an ANSI escape. Every file, link and
 folder that existed before must keep its bytes, target and mode, except the
 file the user named as `-o` / `--json` (replacing it is what they asked for);
-no temporary may be left. conform's per-scene work is a synthetic result, so
-no Mitsuba render runs.
+no temporary may be left; a refusal is one line on stderr (names quoted).
+conform's per-scene work is a synthetic result, so no Mitsuba render runs.
 """
 
 from __future__ import annotations
@@ -117,7 +117,7 @@ def _run(args: list[str]) -> int:
     suppress_health_check=[HealthCheck.function_scoped_fixture],
 )
 @given(command=commands, output=outputs)
-def test_hostile_outputs_change_nothing_of_others(no_mitsuba, command, output):
+def test_hostile_outputs_change_nothing_of_others(no_mitsuba, capsys, command, output):
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
         work = _build(root)
@@ -130,8 +130,11 @@ def test_hostile_outputs_change_nothing_of_others(no_mitsuba, command, output):
             args = ["conform", scene, "--json", str(target)]
         else:
             args = ["conform", scene, "--report", str(target)]
+        capsys.readouterr()
         status = _run(args)
+        err = capsys.readouterr().err
         assert status in (0, 2)
+        assert err.count("\n") == (status == 2), f"{args}: not one line: {err!r}"
         after = _snapshot(root)
         named = {str(target)} if command != "conform --report" else set()
         changed = {p for p, v in before.items() if after.get(p) != v} - named
