@@ -266,7 +266,10 @@ def write_report(
     files of an older report that are not rewritten are removed, and files of
     other tracer commands there (a hard-case table) stay.
     """
-    folder = out_dir if isinstance(out_dir, OutputFolder) else claim_folder(out_dir, "--report")
+    if isinstance(out_dir, OutputFolder):  # claimed before the run: checked again now
+        folder = claim_folder(out_dir.path, out_dir.option)
+    else:
+        folder = claim_folder(out_dir, "--report")
     inputs = inputs or ReportInputs()
     with folder.staging() as staging:
         try:

@@ -83,3 +83,16 @@ def test_the_manifest_must_be_ours(tmp_path):
     (tmp_path / MANIFEST).symlink_to(SCENE)
     with pytest.raises(UsageError, match="not a tracer manifest"):
         output_dir.claim_folder(tmp_path, "--report")
+
+
+def test_a_file_of_others_arriving_during_the_run_is_not_replaced(tmp_path, monkeypatch):
+    from harness.report import write_report
+
+    from .report_fixture import synthetic_suite
+
+    suite, record = synthetic_suite()
+    folder = claim_folder(tmp_path, "--report")  # at the start of the run
+    (tmp_path / "index.html").write_text("theirs")  # while it renders
+    with pytest.raises(UsageError, match="holds index.html"):
+        write_report(suite, record, folder)
+    assert (tmp_path / "index.html").read_text() == "theirs"
