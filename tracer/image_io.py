@@ -6,6 +6,8 @@ half-written file, and an existing file is replaced whole or not at all.
 
 from __future__ import annotations
 
+import errno
+import io
 from pathlib import Path
 
 import numpy as np
@@ -35,12 +37,36 @@ def _write_png(image: np.ndarray, path: Path) -> None:
 
 
 def _write_exr(image: np.ndarray, path: Path) -> None:
+    """Encode in memory, then write with Python, whose OSError says when the disk is full.
+
+    Written to a file name, OpenEXR leaves an empty file on a full disk and reports
+    nothing; bindings older than the stream API (3.5) write by name and read it back.
+    """
     import OpenEXR
 
     rgb = np.ascontiguousarray(image, dtype=np.float32)
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
     with OpenEXR.File(header, {"RGB": rgb}) as f:
-        f.write(str(path))
+        buf = io.BytesIO()
+        try:
+            f.write(buf)
+        except TypeError:
+            f.write(str(path))
+            _check_exr_written(path, rgb.shape)
+            return
+    path.write_bytes(buf.getvalue())
+
+
+def _check_exr_written(path: Path, shape: tuple[int, ...]) -> None:
+    import OpenEXR
+
+    try:
+        with OpenEXR.File(str(path)) as f:
+            whole = f.channels()["RGB"].pixels.shape == shape
+    except Exception:  # the library's own errors name no errno
+        whole = False
+    if not whole:
+        raise OSError(errno.EIO, "the EXR file was not written whole (is the disk full?)")
 
 
 def _write_npy(image: np.ndarray, path: Path) -> None:

@@ -40,3 +40,16 @@ def test_failed_write_leaves_the_old_file_and_no_temporary(tmp_path, monkeypatch
         tracer.write_image(np.zeros((2, 2, 3)), target)
     assert target.read_bytes() == b"old"
     assert [p.name for p in tmp_path.iterdir()] == ["a.npy"]
+
+
+def test_an_exr_the_library_left_empty_is_an_error_not_a_file(tmp_path):
+    # OpenEXR writing to a full disk by file name leaves 0 bytes and reports nothing.
+    from tracer.image_io import _check_exr_written
+
+    empty = tmp_path / "empty.exr"
+    empty.write_bytes(b"")
+    with pytest.raises(OSError, match="not written whole"):
+        _check_exr_written(empty, (2, 2, 3))
+    whole = tmp_path / "whole.exr"
+    tracer.write_image(np.zeros((2, 2, 3)), whole)
+    _check_exr_written(whole, (2, 2, 3))
