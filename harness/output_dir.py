@@ -81,6 +81,7 @@ class OutputFolder:
 
     def install(self, staged: Mapping[str, Path], writer: str) -> list[Path]:
         """Rename staged files into place (in the mapping's order) and record them."""
+        self.files = _read_manifest(self.path, self.label)  # what others added meanwhile
         versions = {rel: _version(src) for rel, src in staged.items()}
         for rel, version in versions.items():
             entry = self.files.get(rel, {"versions": []})
@@ -105,6 +106,7 @@ class OutputFolder:
     def remove_stale(self, writer: str, keep: Iterable[str]) -> list[str]:
         """Remove files `writer` wrote here before that are not in `keep`, if unchanged."""
         keep = set(keep)
+        self.files = _read_manifest(self.path, self.label)
         removed = []
         for rel, entry in sorted(self.files.items()):
             if entry.get("writer") != writer or rel in keep:

@@ -146,15 +146,18 @@ def conform_record(suite: SuiteResult) -> dict[str, Any]:
 
 
 def write_json(
-    record: dict[str, Any], path: str | Path, folder: OutputFolder | None = None
+    record: dict[str, Any],
+    path: str | Path,
+    folder: OutputFolder | None = None,
+    writer: str = "tracer --json",
 ) -> Path:
     """Write `record` atomically (temporary name, then rename), through `folder` if given.
 
     `folder` is the claimed output folder `path` lies in (`harness.output_dir.folder_of`):
-    the file is then recorded in its manifest.
+    the file is then recorded in its manifest as `writer`'s.
     """
     data = json.dumps(record, indent=1, allow_nan=False).encode()
     if folder is None:
         return write_bytes_atomic(path, data, "--json")
-    folder.write_files({Path(path).name: data}, "tracer --json")
+    folder.write_files({Path(path).name: data}, writer)
     return Path(path)

@@ -179,7 +179,7 @@ def run_bench(
     if json_path:
         write_json(record, json_path, json_folder)
     if folder is not None:
-        write_json(record, folder.path / "bench.json", folder)
+        write_json(record, folder.path / "bench.json", folder, "tracer bench --report")
         print(
             f"bench results: {Path(report) / 'bench.json'}"
             " (tracer conform --report DIR --bench FILE shows them)"

@@ -96,3 +96,11 @@ def test_a_file_of_others_arriving_during_the_run_is_not_replaced(tmp_path, monk
     with pytest.raises(UsageError, match="holds index.html"):
         write_report(suite, record, folder)
     assert (tmp_path / "index.html").read_text() == "theirs"
+
+
+def test_files_another_command_added_meanwhile_stay_listed(tmp_path):
+    early = claim_folder(tmp_path, "--report")  # a long bench claims the folder first
+    claim_folder(tmp_path, "--json").write_files({"hard-cases.json": b"{}"}, "hardcases")
+    early.write_files({"bench.json": b"{}"}, "bench")
+    assert _listed(tmp_path) == {"hard-cases.json", "bench.json"}
+    claim_folder(tmp_path, "--report")
