@@ -27,6 +27,7 @@ from tracer.atomic import (
     check_writable,
     file_mode,
     is_temporary,
+    make_folder,
     quote,
     sweep_stale,
     temporary_folder,
@@ -190,7 +191,7 @@ def claim_folder(path: str | Path, option: str) -> OutputFolder:
     if found is False:
         raise UsageError(f"{label}: is a file, not a folder")
     if found is None:
-        check_writable(path / MANIFEST, option)  # creates the folder, or says why it cannot
+        make_folder(path, option)
     files = _read_manifest(path, label)
     try:
         found = _foreign(path, files)

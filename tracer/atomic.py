@@ -159,9 +159,8 @@ def _first_existing(folder: Path) -> Path:
     return folder
 
 
-def _prepare_folder(path: Path, label: str) -> Path:
-    """The folder `path` goes into, created when missing; OutputError when it cannot be."""
-    folder = path.parent
+def _prepare_folder(folder: Path, label: str) -> Path:
+    """`folder`, created when missing; OutputError when it cannot be."""
     found = _first_existing(folder)
     if os.path.lexists(found) and not found.is_dir():
         raise OutputError(f"{label}: {quote(found)} is a file, not a folder")
@@ -216,7 +215,7 @@ def _new_temporary(folder: Path, name: str, suffix: str, label: str, directory: 
 def _preflight(path: Path, option: str | None) -> tuple[Path, str]:
     label = _label(path, option)
     _check_target(path, label)
-    folder = _prepare_folder(path, label)
+    folder = _prepare_folder(path.parent, label)
     limit = _name_max(folder)
     if len(os.fsencode(path.name)) > limit:
         raise OutputError(f"{label}: the file name is too long (over {limit} bytes)")
@@ -235,6 +234,12 @@ def check_writable(path: str | Path, option: str | None = None) -> Path:
     folder, label = _preflight(path, option)
     _remove(_new_temporary(folder, path.name, path.suffix, label, directory=False))
     return path
+
+
+def make_folder(folder: str | Path, option: str | None = None) -> Path:
+    """Create `folder` and its missing parents (0777 less the umask); OutputError if it cannot."""
+    folder = Path(folder)
+    return _prepare_folder(folder, _label(folder, option))
 
 
 def _fsync(path: Path) -> None:

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .atomic import atomic_path
+from .atomic import atomic_path, quote
 
 IMAGE_SUFFIXES = (".png", ".exr", ".npy")
 
@@ -81,7 +81,7 @@ def check_image_path(path: str | Path) -> Path:
     """The path as a Path, or ValueError when its suffix names no image format."""
     path = Path(path)
     if path.suffix.lower() not in _WRITERS:
-        raise ValueError(f"{path}: expected a .png, .exr or .npy output file")
+        raise ValueError(f"{quote(path)}: expected a .png, .exr or .npy output file")
     return path
 
 

@@ -14,6 +14,7 @@ from pathlib import Path
 from traceback import format_exc
 
 import tracer
+from tracer.atomic import quote
 from tracer.outputs import refuse_inputs, scene_inputs
 from tracer.render import RenderTimeout
 
@@ -133,7 +134,7 @@ def _claim_outputs(
     if json_path:
         refuse_inputs(json_path, inputs, "--json")
         if folder is not None and Path(json_path).absolute().parent == folder.path.absolute():
-            raise UsageError(f"--json {json_path}: the --report folder has results.json already")
+            raise UsageError(f"--json {quote(json_path)}: the --report folder has its results.json")
         json_folder = folder_of(json_path, "--json")
     return folder, json_folder
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import tracer
+from tracer.atomic import quote
 from tracer.outputs import refuse_inputs
 
 from ..errors import UsageError
@@ -16,7 +17,7 @@ def export(scene_path: str | Path, output: str | Path, spp: int | None = None) -
     No file is written when any of them would replace an input or cannot be written.
     """
     if Path(output).suffix.lower() != ".xml":
-        raise UsageError(f"{output}: expected a .xml output file")
+        raise UsageError(f"{quote(output)}: expected a .xml output file")
     refuse_inputs(output, [scene_path], "-o")
     scene = tracer.load_scene(scene_path)
     from reference import export_xml

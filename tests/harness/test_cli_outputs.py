@@ -219,3 +219,10 @@ def test_conform_json_is_checked_before_rendering(tmp_path, monkeypatch, capsys)
     (tmp_path / "r.json").mkdir()
     assert main(["conform", str(SCENE), "--json", str(tmp_path / "r.json")]) == 2
     assert "is a folder, not a file" in _one_line_error(capsys)
+
+
+def test_conform_json_inside_the_report_folder_is_refused(tmp_path, no_mitsuba, capsys):
+    report = tmp_path / "r"
+    args = ["conform", str(SCENE), "--report", str(report), "--json", str(report / "x.json")]
+    assert main(args) == 2
+    assert "the --report folder has its results.json" in _one_line_error(capsys)
