@@ -218,12 +218,18 @@ def _is_tracer_folder(folder: Path) -> bool:
 def folder_of(path: str | Path, option: str) -> OutputFolder | None:
     """The claimed folder a file output goes into, or None when the folder is another's.
 
-    A file output (``--json``) into an absent or empty folder, or one with a
-    manifest, is recorded in that folder's manifest, so a report folder stays
-    claimable; into any other folder it is a plain file, checked writable here.
+    A file output (``--json``) into a folder `claim_folder` accepts (absent,
+    empty, or holding only listed files) is recorded in its manifest, so a
+    report folder stays claimable; into any other folder it is a plain file:
+    the user named that file, and writing it changes nothing else there.
     """
     path = Path(path)
-    folder = claim_folder(path.parent, option) if _is_tracer_folder(path.parent) else None
+    folder = None
+    if _is_tracer_folder(path.parent):
+        try:
+            folder = claim_folder(path.parent, option)
+        except UsageError:
+            folder = None
     check_writable(path, option)
     return folder
 

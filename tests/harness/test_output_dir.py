@@ -104,3 +104,13 @@ def test_files_another_command_added_meanwhile_stay_listed(tmp_path):
     early.write_files({"bench.json": b"{}"}, "bench")
     assert _listed(tmp_path) == {"hard-cases.json", "bench.json"}
     claim_folder(tmp_path, "--report")
+
+
+def test_a_json_file_into_a_folder_of_others_is_a_plain_file(tmp_path):
+    from harness.output_dir import write_output_file
+
+    write_output_file(tmp_path / "r.json", b"1", "t", "--json")  # empty: recorded
+    (tmp_path / "a.png").write_bytes(b"theirs")  # then someone else's file arrives
+    write_output_file(tmp_path / "r.json", b"2", "t", "--json")
+    assert (tmp_path / "r.json").read_bytes() == b"2"
+    assert (tmp_path / "a.png").read_bytes() == b"theirs"
