@@ -73,7 +73,8 @@ class OutputFolder:
                 try:
                     staged[rel].write_bytes(data)
                 except OSError as err:
-                    raise OutputError(f"{self.label}: cannot write: {err.strerror}") from None
+                    why = err.strerror or err
+                    raise OutputError(f"{self.label}: cannot write: {why}") from None
             return self.install(staged, writer)
 
     def staging(self):
@@ -98,7 +99,7 @@ class OutputFolder:
                 os.replace(src, target)
                 targets.append(target)
         except OSError as err:
-            raise OutputError(f"{self.label}: cannot write: {err.strerror}") from None
+            raise OutputError(f"{self.label}: cannot write: {err.strerror or err}") from None
         for rel, version in versions.items():
             self.files[rel] = {"writer": writer, "versions": [version]}
         self._save()
@@ -143,9 +144,16 @@ def _read_manifest(folder: Path, label: str) -> dict[str, dict]:
         or not all(
             isinstance(e, dict) and isinstance(e.get("versions"), list) for e in files.values()
         )
+        or not all(_inside(rel) for rel in files)
     ):
         raise UsageError(bad)
     return files
+
+
+def _inside(rel: str) -> bool:
+    """Whether a manifest's name stays inside its folder: relative, no '..', no empty part."""
+    parts = rel.split("/")
+    return bool(rel) and not rel.startswith("/") and all(p not in ("", ".", "..") for p in parts)
 
 
 def _foreign(folder: Path, files: dict[str, dict], prefix: str = "") -> str | None:

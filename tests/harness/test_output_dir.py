@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 
@@ -114,3 +115,17 @@ def test_a_json_file_into_a_folder_of_others_is_a_plain_file(tmp_path):
     write_output_file(tmp_path / "r.json", b"2", "t", "--json")
     assert (tmp_path / "r.json").read_bytes() == b"2"
     assert (tmp_path / "a.png").read_bytes() == b"theirs"
+
+
+def test_a_manifest_naming_files_outside_its_folder_is_not_ours(tmp_path):
+    victim = tmp_path / "victim.txt"
+    victim.write_text("theirs")
+    folder = tmp_path / "out"
+    claim_folder(folder, "--report").write_files({"a.txt": b"1"}, "w")
+    manifest = json.loads((folder / MANIFEST).read_text())
+    size, digest = victim.stat().st_size, hashlib.sha256(victim.read_bytes()).hexdigest()
+    manifest["files"]["../victim.txt"] = {"writer": "w", "versions": [[size, digest]]}
+    (folder / MANIFEST).write_text(json.dumps(manifest))
+    with pytest.raises(UsageError, match="not a tracer manifest"):
+        claim_folder(folder, "--report").remove_stale("w", set())
+    assert victim.read_text() == "theirs"
