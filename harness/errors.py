@@ -19,7 +19,15 @@ TERMINATING_SIGNALS = (signal.SIGTERM, signal.SIGHUP)
 
 
 class UsageError(ValueError):
-    """Bad arguments or input that is not a scene file (those raise tracer.SceneError)."""
+    """Bad arguments or input that is not a scene file (those raise tracer.SceneError).
+
+    The message is kept to one line: control characters in it are quoted (`one_line`).
+    """
+
+    def __init__(self, message: str) -> None:
+        from tracer.errors import one_line  # here: importing tracer loads numpy and the core
+
+        super().__init__(one_line(str(message)))
 
 
 class BadInputs(UsageError):

@@ -5,10 +5,21 @@ from __future__ import annotations
 from pathlib import Path
 
 
+def one_line(text: str) -> str:
+    """`text` with every non-printable character (newline, tab, ANSI escape, NUL, a
+    Unicode line separator) written as its Python escape, as `repr` writes it: a
+    file name or key from a hostile input can then neither break the error onto two
+    lines nor drive the terminal."""
+    if text.isprintable():
+        return text
+    return "".join(ch if ch.isprintable() else repr(ch)[1:-1] for ch in text)
+
+
 class SceneError(ValueError):
     """A scene (or another input file) that breaks the format.
 
-    ``str(err)`` is the one line a user sees: ``file: key: message``.
+    ``str(err)`` is the one line a user sees: ``file: key: message``, with any
+    control characters of the three quoted (`one_line`).
     """
 
     def __init__(self, file: Path | str, key: str, message: str) -> None:
@@ -16,7 +27,7 @@ class SceneError(ValueError):
         self.key = key
         self.message = message
         where = f"{self.file}: {key}" if key else self.file
-        super().__init__(f"{where}: {message}")
+        super().__init__(one_line(f"{where}: {message}"))
 
 
 class OutputError(OSError):
@@ -27,7 +38,7 @@ class OutputError(OSError):
     """
 
     def __init__(self, message: str) -> None:
-        super().__init__(message)
+        super().__init__(one_line(str(message)))
 
     def __str__(self) -> str:
         return str(self.args[0])
