@@ -5,6 +5,7 @@ machine; the error that refuses a scene names the limit.
 """
 
 # 8192 x 8192: a 768 MiB float32 image plus masks, the most a 24 GiB CI box should hold.
+# They bound the images `read_image` decodes too, checked from the file's header.
 MAX_IMAGE_PIXELS = 8192 * 8192
 MAX_IMAGE_SIDE = 16384
 # 128 x 128 strata: beyond this a Whitted image has long converged.
@@ -19,8 +20,9 @@ MAX_OBJECTS = 10_000
 MAX_TRIANGLES = 5_000_000
 # |coordinate| bound: far beyond a 1e6-unit view, and well inside double precision.
 MAX_COORDINATE = 1e9
-# Bytes of a scene file: a TOML scene is a few kB; meshes live in their own files.
-MAX_SCENE_BYTES = 16 * 1024 * 1024
+# Bytes of a scene file: a TOML scene is a few kB and 10,000 objects about 2 MB; meshes
+# live in their own files. tomllib parses about 400 KB/s, so this is seconds, not minutes.
+MAX_SCENE_BYTES = 4 * 1024 * 1024
 # A light's intensity and colour: with the distance floor of the core's spawn
 # offset (1e-9 relative), 32 such lights through 64 mirror bounces stay below
 # float32's largest value, so every accepted scene renders finite pixels.
@@ -29,3 +31,41 @@ MAX_LIGHT_COLOR = 1e3
 # Bytes of a JSON file the report shows (a bench or hard-case table): a real one
 # is tens of kB; 4 MiB leaves room for fifty times more and parses in a fraction of a second.
 MAX_REPORT_INPUT_BYTES = 4 * 1024 * 1024
+
+# ---- what the TOML parser is handed (tracer.toml_bounds), checked before it parses ----
+# Arrays and inline tables open inside one another: tomllib recurses twice per level and
+# overflows Python's stack near 500; a scene needs 3 (a triangle's vertices in [[objects]]).
+MAX_TOML_NESTING = 16
+# Dotted parts of one key (``a.b.c = 1`` has 3): tomllib's work and memory grow with the
+# square of a key's parts (120 KB of one dotted key took 53 s and 8 GB), and each part of a
+# header makes a table; the format's longest key has 3 (``materials.NAME.color``).
+MAX_TOML_KEY_PARTS = 4
+# Characters on one line: a scene's longest line is a triangle's 9 coordinates (~250);
+# together with MAX_TOML_KEY_PARTS it bounds a dotted key's length.
+MAX_TOML_LINE_CHARS = 4096
+# Keys (``=`` signs and table headers): MAX_OBJECTS capped cylinders take 8 each (header,
+# type, p0, p1, radius, caps, material), with room for the rest. Within these bounds the
+# slowest 4 MiB measured (100,000 headers of 4 parts; an array of 2M integers) parse in
+# about 11 s and 430 MB on a loaded 2-core machine.
+MAX_TOML_KEYS = 100_000
+
+# ---- meshes (tracer.mesh_io), checked from headers or while streaming ----
+# Vertices per scene: a closed mesh has about half as many vertices as triangles, so this
+# covers MAX_TRIANGLES of shared vertices (or 1.6M of unshared triangle soup); 24 bytes
+# each in float64, 120 MB at the limit (10M OBJ ``v`` lines took 2 GB before it).
+MAX_VERTICES = 5_000_000
+# Characters on one OBJ line or PLY header line: a polygon of a thousand corners fits; a
+# file with no newline is never read whole into one string.
+MAX_MESH_LINE_CHARS = 65_536
+# Lines of a PLY header: a header is a few lines (one per element and property).
+MAX_PLY_HEADER_LINES = 10_000
+
+# ---- directions and the camera ----
+# Shortest direction vector (a plane's normal, the camera's up): its squared length, 1e-200
+# here, stays a normal double, so normalising it by sqrt(n . n) cannot underflow to zero.
+MIN_VECTOR_LENGTH = 1e-100
+# Smallest field of view, degrees: across the widest image (MAX_IMAGE_SIDE pixels) two
+# neighbouring pixels' rays then still differ by 1e-9 in direction, the core's relative
+# offset scale; narrower, the image is no longer a view of distinct directions (and at
+# 5e-324 the tangent underflows to zero).
+MIN_FOV_DEGREES = 1e-3

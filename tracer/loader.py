@@ -4,16 +4,26 @@ Validation comes before anything renders: each mistake raises `SceneError`
 naming the file, the key path (``objects[2].radius``) and what was expected.
 Unknown keys are errors, with a did-you-mean where a known key is close.
 
+Before TOML is parsed, the file must be a regular file of at most
+MAX_SCENE_BYTES (read at most that plus one byte), UTF-8 (a leading byte-order
+mark is skipped), and within the bounds of `tracer.toml_bounds`: lines of
+MAX_TOML_LINE_CHARS, MAX_TOML_NESTING levels of arrays and inline tables,
+MAX_TOML_KEY_PARTS dotted parts a key, MAX_TOML_KEYS keys (all in tracer.limits).
+Every position and length (points, radii, a plane's distance d / |normal|) lies
+within MAX_COORDINATE; mesh files are read once each however many objects name
+them, and the scene's meshes together stay within MAX_VERTICES and MAX_TRIANGLES,
+checked from PLY headers and while an OBJ streams, before the data is held.
+
 | section       | key          | type             | default            |
 |---------------|--------------|------------------|--------------------|
 | [scene]       | title        | string           | required           |
 |               | features     | list of words    | required           |
 |               | description  | string           | ""                 |
-|               | version      | 1                | 1                  |
+|               | version      | the integer 1    | 1                  |
 | [camera]      | position     | 3 numbers        | required           |
 |               | look_at      | 3 numbers        | required           |
-|               | up           | 3 numbers        | [0, 1, 0]          |
-|               | fov          | degrees in (0, 180) | required        |
+|               | up           | 3 numbers, length >= 1e-100 | [0, 1, 0] |
+|               | fov          | degrees in [1e-3, 180) | required     |
 |               | width/height | pixels           | required           |
 | [render]      | spp          | perfect square   | 64                 |
 |               | max_depth    | >= 1             | 4                  |
@@ -28,6 +38,8 @@ Unknown keys are errors, with a did-you-mean where a known key is close.
 |               | color        | 3 numbers >= 0   | [1, 1, 1]          |
 |               | intensity    | number >= 0      | required           |
 | [[objects]]   | see `_OBJECT_KEYS`; every object names a `material` |    |
+|               | plane d      | abs(d) / abs(normal) <= 1e9 |         |
+|               | mesh file    | .obj/.ply in the scene's folder |     |
 | [gate]        | ssim_min, delta_e_mean_max, delta_e_p99_max, exposure, reason |  |
 """
 
@@ -37,12 +49,14 @@ import difflib
 import math
 import tomllib
 import warnings
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from . import limits
 from .errors import SceneError
-from .mesh_io import MESH_SUFFIXES, MeshError, read_mesh
+from .mesh_io import MESH_SUFFIXES, MeshData, MeshError, read_mesh
+from .regular_file import InputFileError, check_regular, read_bounded
 from .scene import (
     FALLOFFS,
     Camera,
@@ -60,6 +74,7 @@ from .scene import (
     Sphere,
     Triangle,
 )
+from .toml_bounds import toml_bound_violation
 
 FEATURES: tuple[str, ...] = (
     "sphere",
@@ -100,13 +115,30 @@ _OBJECT_KEYS = {
 _DEGENERATE_TRIANGLE_RATIO = 1e-12
 
 
+@dataclass
+class _Meshes:
+    """One load's mesh files, each read once (keyed by device and inode), and the
+    vertices and triangles its mesh objects add up to (a file named twice counts twice)."""
+
+    read: dict[tuple[int, int], MeshData] = field(default_factory=dict)
+    vertices: int = 0
+    triangles: int = 0
+
+
 class _Ctx:
     """Where in which file a value sits, to name it in an error; and the load's options."""
 
-    def __init__(self, file: Path, key: str = "", allow_outside: bool = False) -> None:
+    def __init__(
+        self,
+        file: Path,
+        key: str = "",
+        allow_outside: bool = False,
+        meshes: _Meshes | None = None,
+    ) -> None:
         self.file = file
         self.key = key
         self.allow_outside = allow_outside
+        self.meshes = meshes if meshes is not None else _Meshes()
 
     def sub(self, name: str | int) -> _Ctx:
         key = (
@@ -114,7 +146,7 @@ class _Ctx:
             if isinstance(name, int)
             else (f"{self.key}.{name}" if self.key else name)
         )
-        return _Ctx(self.file, key, self.allow_outside)
+        return _Ctx(self.file, key, self.allow_outside, self.meshes)
 
     def fail(self, message: str) -> SceneError:
         return SceneError(self.file, self.key, message)
@@ -139,6 +171,8 @@ def _describe(value: Any) -> str:
         return "a table"
     if isinstance(value, list):
         return "a list"
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 10**15:
+        return f"an integer of {len(str(abs(value)))} digits"
     return f"{type(value).__name__} {value!r}"
 
 
@@ -151,7 +185,10 @@ def _required(ctx: _Ctx, table: dict[str, Any], key: str) -> Any:
 def _number(ctx: _Ctx, value: Any, lo: float = -math.inf, hi: float = math.inf) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ctx.fail(f"expected a number, got {_describe(value)}")
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:
+        raise ctx.fail(f"expected a number a double can hold, got {_describe(value)}") from None
     if not math.isfinite(x):
         raise ctx.fail(f"expected a finite number, got {value}")
     if not lo <= x <= hi:
@@ -170,7 +207,7 @@ def _integer(ctx: _Ctx, value: Any, lo: int, hi: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
         raise ctx.fail(f"expected an integer, got {_describe(value)}")
     if not lo <= value <= hi:
-        raise ctx.fail(f"expected an integer in [{lo}, {hi}], got {value}")
+        raise ctx.fail(f"expected an integer in [{lo}, {hi}], got {_describe(value)}")
     return value
 
 
@@ -198,6 +235,11 @@ def _vec3(
 def _nonzero(ctx: _Ctx, v: tuple[float, float, float], what: str) -> None:
     if v == (0.0, 0.0, 0.0):
         raise ctx.fail(f"expected a non-zero {what}, got [0, 0, 0]")
+    if math.hypot(*v) < limits.MIN_VECTOR_LENGTH:
+        raise ctx.fail(
+            f"expected a {what} of length at least {limits.MIN_VECTOR_LENGTH:g} (the limit),"
+            f" got {math.hypot(*v):g}"
+        )
 
 
 def _get(table: dict[str, Any], ctx: _Ctx, key: str, read, default: Any) -> Any:
@@ -209,9 +251,10 @@ def _get(table: dict[str, Any], ctx: _Ctx, key: str, read, default: Any) -> Any:
 
 def _scene_info(ctx: _Ctx, table: dict[str, Any]) -> SceneInfo:
     _check_keys(ctx, table, _SCENE_KEYS)
-    if "version" in table and table["version"] != 1:
+    version = table.get("version", 1)
+    if isinstance(version, bool) or not isinstance(version, int) or version != 1:
         raise ctx.sub("version").fail(
-            f"expected 1 (the only format version), got {table['version']!r}"
+            f"expected 1 (the only format version, an integer), got {_describe(version)}"
         )
     title = _string(ctx.sub("title"), _required(ctx, table, "title"))
     fctx = ctx.sub("features")
@@ -234,8 +277,11 @@ def _camera(ctx: _Ctx, table: dict[str, Any]) -> Camera:
     up = _get(table, ctx, "up", _vec3, (0.0, 1.0, 0.0))
     _nonzero(ctx.sub("up"), up, "vector")
     fov = _number(ctx.sub("fov"), _required(ctx, table, "fov"), 0.0, 180.0)
-    if not 0.0 < fov < 180.0:
-        raise ctx.sub("fov").fail(f"expected degrees strictly between 0 and 180, got {fov:g}")
+    if not limits.MIN_FOV_DEGREES <= fov < 180.0:
+        raise ctx.sub("fov").fail(
+            f"expected degrees between 0 and 180, at least {limits.MIN_FOV_DEGREES:g} (the limit),"
+            f" got {fov:g}"
+        )
     side = limits.MAX_IMAGE_SIDE
     width = _integer(ctx.sub("width"), _required(ctx, table, "width"), 1, side)
     height = _integer(ctx.sub("height"), _required(ctx, table, "height"), 1, side)
@@ -330,7 +376,14 @@ def _sphere(ctx: _Ctx, body: dict[str, Any], material: str) -> Sphere:
 def _plane(ctx: _Ctx, body: dict[str, Any], material: str) -> Plane:
     normal = _vec3(ctx.sub("normal"), _required(ctx, body, "normal"))
     _nonzero(ctx.sub("normal"), normal, "normal")
-    return Plane(normal, _number(ctx.sub("d"), _required(ctx, body, "d")), material)
+    d = _number(ctx.sub("d"), _required(ctx, body, "d"))
+    # d / |normal| is the plane's distance from the origin: a length like any coordinate.
+    if abs(d) / math.hypot(*normal) > limits.MAX_COORDINATE:
+        raise ctx.sub("d").fail(
+            f"the plane lies {abs(d) / math.hypot(*normal):g} from the origin (d / |normal|),"
+            f" beyond the coordinate limit {limits.MAX_COORDINATE:g}"
+        )
+    return Plane(normal, d, material)
 
 
 def _cylinder(ctx: _Ctx, body: dict[str, Any], material: str) -> InfiniteCylinder | FiniteCylinder:
@@ -383,24 +436,60 @@ def _is_degenerate(a, b, c) -> bool:
 def _mesh(ctx: _Ctx, body: dict[str, Any], material: str) -> Mesh:
     fctx = ctx.sub("file")
     name = _string(fctx, _required(ctx, body, "file"))
+    if "\0" in name:
+        raise fctx.fail(f"{name!r}: the file name contains a NUL character")
     folder = ctx.file.parent.resolve()
-    path = (folder / name).resolve()
+    try:
+        path = (folder / name).resolve()
+    except (OSError, RuntimeError) as err:  # a symlink loop, a name too long
+        raise fctx.fail(f"cannot resolve '{name}': {err}") from None
     if not ctx.allow_outside and not path.is_relative_to(folder):
         raise fctx.fail(f"'{name}' leaves the scene's folder (pass --allow-outside to permit it)")
     if path.suffix.lower() not in MESH_SUFFIXES:
         raise fctx.fail(f"expected a .obj or .ply mesh file, got '{name}'")
+    data = _mesh_data(fctx, name, path)
+    meshes = ctx.meshes
+    meshes.vertices += len(data.vertices)
+    meshes.triangles += data.triangles
+    for what, count, limit in (
+        ("vertices", meshes.vertices, limits.MAX_VERTICES),
+        ("triangles", meshes.triangles, limits.MAX_TRIANGLES),
+    ):
+        if count > limit:
+            raise fctx.fail(
+                f"{name}: the scene's meshes reach {count} {what}, beyond the limit {limit}"
+            )
+    return Mesh(path, data.vertices, data.faces, material, data.dropped)
+
+
+def _mesh_data(fctx: _Ctx, name: str, path: Path) -> MeshData:
+    """The file's mesh, read once per load however many objects name it, within what
+    the scene's limits leave after its other meshes."""
     try:
-        data = read_mesh(path)
-    except MeshError as err:
+        info = check_regular(path)
+    except InputFileError as err:
+        raise fctx.fail(f"{name}: {err}") from None
+    meshes = fctx.meshes
+    key = (info.st_dev, info.st_ino)
+    if key in meshes.read:
+        return meshes.read[key]
+    try:
+        data = read_mesh(
+            path,
+            max_vertices=limits.MAX_VERTICES - meshes.vertices,
+            max_triangles=limits.MAX_TRIANGLES - meshes.triangles,
+        )
+    except (MeshError, InputFileError) as err:
         raise fctx.fail(f"{name}: {err}") from None
     except OSError as err:
-        raise fctx.fail(f"cannot read '{name}': {err.strerror}") from None
+        raise fctx.fail(f"{name}: cannot read: {err.strerror}") from None
     if data.dropped:
         warnings.warn(
-            f"{ctx.file}: {fctx.key}: dropped {data.dropped} degenerate triangles of {name}",
-            stacklevel=2,
+            f"{fctx.file}: {fctx.key}: dropped {data.dropped} degenerate triangles of {name}",
+            stacklevel=4,
         )
-    return Mesh(path, data.vertices, data.faces, material, data.dropped)
+    meshes.read[key] = data
+    return data
 
 
 _OBJECT_READERS = {
@@ -432,6 +521,36 @@ def _gate(ctx: _Ctx, table: dict[str, Any]) -> Gate:
 # ---- the whole file ------------------------------------------------------------
 
 
+_BOM = "\ufeff"
+
+
+def _parse_toml(path: Path, source: bytes) -> dict[str, Any]:
+    """The TOML document, its text first held to the bounds of `toml_bounds`.
+
+    A leading UTF-8 byte-order mark is skipped: some editors write one, and TOML
+    text is UTF-8 either way.
+    """
+    if len(source) > limits.MAX_SCENE_BYTES:
+        raise SceneError(path, "", f"{len(source)} bytes exceed the limit {limits.MAX_SCENE_BYTES}")
+    try:
+        text = source.decode("utf-8").removeprefix(_BOM)
+    except UnicodeDecodeError as err:
+        raise SceneError(path, "", f"not UTF-8 text ({err.reason} at byte {err.start})") from None
+    violation = toml_bound_violation(text)
+    if violation:
+        raise SceneError(path, "", violation)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise SceneError(path, "", f"TOML syntax error: {err}") from None
+    except ValueError:  # int() past Python's digit limit (sys.get_int_max_str_digits)
+        raise SceneError(
+            path, "", "an integer with more digits than Python converts (4300)"
+        ) from None
+    except RecursionError:  # a second guard behind MAX_TOML_NESTING
+        raise SceneError(path, "", "nested too deeply to parse") from None
+
+
 def parse_scene(path: Path, source: bytes, allow_outside: bool = False) -> Scene:
     """Validate TOML bytes read from `path` into a `Scene`; raises `SceneError`.
 
@@ -439,12 +558,7 @@ def parse_scene(path: Path, source: bytes, allow_outside: bool = False) -> Scene
     unless `allow_outside`.
     """
     ctx = _Ctx(path, allow_outside=allow_outside)
-    try:
-        doc = tomllib.loads(source.decode("utf-8"))
-    except UnicodeDecodeError as err:
-        raise SceneError(path, "", f"not UTF-8 text ({err.reason} at byte {err.start})") from None
-    except tomllib.TOMLDecodeError as err:
-        raise SceneError(path, "", f"TOML syntax error: {err}") from None
+    doc = _parse_toml(path, source)
     _check_keys(ctx, doc, _SECTIONS)
     for section in ("scene", "camera"):
         if section not in doc:
@@ -461,9 +575,6 @@ def parse_scene(path: Path, source: bytes, allow_outside: bool = False) -> Scene
     if len(items) > limits.MAX_OBJECTS:
         raise octx.fail(f"{len(items)} objects exceed the limit {limits.MAX_OBJECTS}")
     objects = tuple(_object(octx.sub(i), body, materials) for i, body in enumerate(items))
-    triangles = sum(len(o.faces) for o in objects if isinstance(o, Mesh))
-    if triangles > limits.MAX_TRIANGLES:
-        raise octx.fail(f"{triangles} mesh triangles exceed the limit {limits.MAX_TRIANGLES}")
     gate = _gate(ctx.sub("gate"), doc["gate"]) if "gate" in doc else Gate()
     return Scene(path, source, info, camera, render, materials, lights, objects, gate)
 
@@ -479,12 +590,9 @@ def load_scene(path: str | Path, allow_outside: bool = False) -> Scene:
     """
     path = Path(path)
     try:
-        size = path.stat().st_size
-        if size > limits.MAX_SCENE_BYTES:
-            raise SceneError(path, "", f"{size} bytes exceed the limit {limits.MAX_SCENE_BYTES}")
-        source = path.read_bytes()
-    except IsADirectoryError:
-        raise SceneError(path, "", "is a directory, expected a .toml scene file") from None
+        source = read_bounded(path, limits.MAX_SCENE_BYTES)
+    except InputFileError as err:
+        raise SceneError(path, "", str(err)) from None
     except OSError as err:
         raise SceneError(path, "", f"cannot read: {err.strerror}") from None
     return parse_scene(path, source, allow_outside)

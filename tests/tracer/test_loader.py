@@ -5,6 +5,7 @@ from pathlib import Path
 import pytest
 
 import tracer
+from tests.hostile import SPECIAL_KINDS, guard, special_file
 
 GOOD = """
 [scene]
@@ -191,3 +192,106 @@ def test_every_shipped_scene_loads():
     assert len(scenes) >= 15
     for path in scenes:
         tracer.load_scene(path)
+
+
+# ---- hostile inputs (issue 20): each is refused with one line, quickly ----------------
+
+
+@pytest.mark.parametrize("kind", SPECIAL_KINDS)
+def test_a_special_file_as_scene_is_refused_without_reading(tmp_path, kind):
+    path = special_file(kind, tmp_path / "scene.toml")
+    with guard(), pytest.raises(tracer.SceneError, match="expected a regular file") as info:
+        tracer.load_scene(path)
+    assert "\n" not in str(info.value)
+
+
+def test_a_nul_in_the_scene_path_is_one_line(tmp_path):
+    with pytest.raises(tracer.SceneError, match="NUL"):
+        tracer.load_scene(str(tmp_path / "a\0b.toml"))
+
+
+BOMBS = [
+    # (what, text added to GOOD, words of the refusal)
+    ("120 KB dotted key", "x" + ".a" * 60_000 + " = 1\n", "exceed the line limit 4096"),
+    ("dotted key of 9 parts", "[materials.q]\ncolor.a.b.c.d.e.f.g.h = 1\n", "9 dotted parts"),
+    ("header of 5 parts", "[a.b.c.d.e]\n", "5 dotted parts exceeds the limit 4"),
+    ("inline table key", "[materials.q]\ncolor = {a.b.c.d.e = 1}\n", "5 dotted parts"),
+    ("500 nested arrays", "[materials.q]\nc = " + "[" * 500 + "]" * 500 + "\n", "nested deeper"),
+    ("17 nested tables", "[materials.q]\nc = " + "{a=" * 17 + "1" + "}" * 17, "nested deeper"),
+    ("5000-digit integer", "[materials.q]\nc = 1" + "0" * 5000 + "\n", "line limit"),
+]
+
+
+@pytest.mark.parametrize(("what", "extra", "words"), BOMBS, ids=[b[0] for b in BOMBS])
+def test_parser_bombs_are_refused_before_parsing(what, extra, words):
+    with guard(), pytest.raises(tracer.SceneError, match=words) as info:
+        load(GOOD + extra)
+    assert "\n" not in str(info.value)
+
+
+def test_dots_inside_strings_and_numbers_are_not_key_parts():
+    text = GOOD.replace('title = "t"', "title = \"a.b.c.d.e.f\"  # x.y.z.w.v\ndescription = '...'")
+    assert load(text).info.title == "a.b.c.d.e.f"
+    assert load(GOOD.replace("radius = 1", "radius = 1.5e-1")).objects[0].radius == 0.15
+
+
+def test_the_key_count_is_bounded(monkeypatch):
+    monkeypatch.setattr(tracer.limits, "MAX_TOML_KEYS", 20)
+    with pytest.raises(tracer.SceneError, match="keys and table headers exceed the limit 20"):
+        load(GOOD + "".join(f"[materials.m{i}]\ncolor = [0, 0, 0]\n" for i in range(10)))
+
+
+def test_an_integer_past_pythons_digit_limit_is_one_line(monkeypatch):
+    monkeypatch.setattr(tracer.limits, "MAX_TOML_LINE_CHARS", 10_000)
+    with pytest.raises(tracer.SceneError, match="more digits than Python converts"):
+        load(GOOD.replace("radius = 1", "radius = 1" + "0" * 5000))
+    with pytest.raises(tracer.SceneError, match="integer of 4001 digits"):
+        load(GOOD.replace("radius = 1", "radius = 1" + "0" * 4000))
+
+
+@pytest.mark.parametrize("version", ["true", "1.0", '"1"'])
+def test_only_the_integer_1_is_a_version(version):
+    with pytest.raises(tracer.SceneError, match="scene.version: expected 1"):
+        load(GOOD.replace('title = "t"', f'title = "t"\nversion = {version}'))
+    assert load(GOOD.replace('title = "t"', 'title = "t"\nversion = 1')).info.title == "t"
+
+
+def test_a_utf8_byte_order_mark_is_skipped():
+    scene = tracer.parse_scene(Path("bom.toml"), b"\xef\xbb\xbf" + GOOD.encode())
+    assert scene.info.title == "t"
+
+
+@pytest.mark.parametrize("fov", ["5e-324", "1e-300", "0.0009"])
+def test_a_field_of_view_below_the_minimum_is_refused(fov):
+    with pytest.raises(tracer.SceneError, match=r"camera.fov: .*at least 0.001 \(the limit\)"):
+        load(GOOD.replace("fov = 40", f"fov = {fov}"))
+    assert load(GOOD.replace("fov = 40", "fov = 0.001")).camera.fov == 0.001
+
+
+PLANE = GOOD.replace(
+    'type = "sphere"\ncenter = [0, 0, 0]\nradius = 1', 'type = "plane"\nnormal = NORMAL\nd = D'
+)
+
+
+@pytest.mark.parametrize(
+    ("normal", "d", "words"),
+    [
+        ("[0, 1, 0]", "1e308", "lies 1e\\+308 from the origin"),
+        ("[0, 1e-3, 0]", "1e7", "lies 1e\\+10 from the origin"),
+        ("[1e-300, 0, 0]", "0", "normal of length at least 1e-100"),
+    ],
+)
+def test_a_plane_is_held_to_the_coordinate_limit(normal, d, words):
+    with pytest.raises(tracer.SceneError, match=words):
+        load(PLANE.replace("NORMAL", normal).replace("D", d))
+    assert load(PLANE.replace("NORMAL", "[0, 2, 0]").replace("D", "2e9")).objects[0].d == 2e9
+
+
+def test_control_characters_in_keys_and_names_are_quoted():
+    text = GOOD.replace("[[objects]]", '[materials."a\\u001b[31m\\nb"]\ncolr = 1\n[[objects]]')
+    with pytest.raises(tracer.SceneError) as info:
+        load(text)
+    line = str(info.value)
+    assert "\\x1b[31m\\nb.colr: unknown key" in line and "\x1b" not in line and "\n" not in line
+    err = tracer.SceneError("a\nb.toml", "k", "m\x1b")
+    assert str(err) == "a\\nb.toml: k: m\\x1b"

@@ -8,6 +8,7 @@ import pytest
 
 import tracer
 from harness import meshgen
+from tests.hostile import guard, special_file
 from tracer.mesh_io import MeshError, read_mesh
 
 from .conftest import scene_text
@@ -163,7 +164,7 @@ def test_non_mesh_and_missing_files_are_refused(tmp_path):
     (tmp_path / "secret.txt").write_text("v 0 0 0\n")
     with pytest.raises(tracer.SceneError, match="expected a .obj or .ply mesh file"):
         mesh_scene(tmp_path, "secret.txt")
-    with pytest.raises(tracer.SceneError, match="cannot read 'none.obj'"):
+    with pytest.raises(tracer.SceneError, match="none.obj: cannot read: No such file"):
         mesh_scene(tmp_path, "none.obj")
 
 
@@ -174,3 +175,156 @@ def test_loader_warns_about_dropped_triangles(tmp_path):
         scene = mesh_scene(tmp_path, "d.obj")
     assert scene.objects[0].dropped == 1
     assert any("dropped 1 degenerate triangles" in str(w.message) for w in seen)
+
+
+# ---- hostile meshes (issue 20): refused from headers or bounded reads, one line each ----
+
+PLY_HEAD = "ply\nformat {fmt} 1.0\n{elements}end_header\n"
+VERTEX = "element vertex {n}\nproperty float x\nproperty float y\nproperty float z\n"
+FACE = "element face {n}\nproperty list uchar int vertex_indices\n"
+TRI_DATA = b"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"
+
+
+def ply(elements: str, data: bytes = TRI_DATA, fmt: str = "ascii") -> bytes:
+    return PLY_HEAD.format(fmt=fmt, elements=elements).encode() + data
+
+
+def test_a_special_file_as_mesh_is_refused(tmp_path):
+    special_file("fifo", tmp_path / "m.obj")
+    with guard(), pytest.raises(tracer.SceneError, match="m.obj: is a FIFO"):
+        mesh_scene(tmp_path, "m.obj")
+    (tmp_path / "d.ply").mkdir()
+    with guard(), pytest.raises(tracer.SceneError, match="d.ply: is a directory"):
+        mesh_scene(tmp_path, "d.ply")
+    for reader in (tracer.mesh_io.read_obj, tracer.mesh_io.read_ply):
+        with guard(), pytest.raises(ValueError, match="is a character device"):
+            reader(Path("/dev/zero"))
+
+
+def test_a_nul_in_a_mesh_path_is_one_line(tmp_path):
+    with pytest.raises(tracer.SceneError, match=r"'a\\x00b.obj': the file name contains a NUL"):
+        mesh_scene(tmp_path, "a\\u0000b.obj")
+
+
+PLY_BOMBS = [
+    ("2^31 vertices", ply(VERTEX.format(n=2**31) + FACE.format(n=1)), "2147483648 vertices exceed"),
+    ("1e20 faces", ply(VERTEX.format(n=3) + FACE.format(n=10**20)), "triangles exceed the limit"),
+    ("count of 40 digits", ply(VERTEX.format(n=10**39) + FACE.format(n=1)), "count of 40 digits"),
+    (
+        "scalar vertex_indices",
+        ply(VERTEX.format(n=3) + "element face 1\nproperty int vertex_indices\n"),
+        "must be a list property",
+    ),
+    (
+        "float face indices",
+        ply(VERTEX.format(n=3) + "element face 1\nproperty list uchar float vertex_indices\n"),
+        "vertex_indices must be integers, got float",
+    ),
+    (
+        "rows the file cannot hold",
+        ply(VERTEX.format(n=4_000_000) + FACE.format(n=1), b"\0" * 64, "binary_little_endian"),
+        "declares at least 48000013 bytes of data, the file holds 64",
+    ),
+    (
+        "5000 properties a vertex",
+        ply(
+            "element vertex 1000\n"
+            + "property double p\n" * 5000
+            + "property float x\nproperty float y\nproperty float z\n"
+            + FACE.format(n=1)
+        ),
+        "declares at least",
+    ),
+]
+
+
+@pytest.mark.parametrize(("what", "data", "words"), PLY_BOMBS, ids=[b[0] for b in PLY_BOMBS])
+def test_ply_headers_are_checked_before_plyfile_reads(tmp_path, monkeypatch, what, data, words):
+    import plyfile
+
+    def never(*args, **kwargs):
+        raise AssertionError("plyfile read the data of a header that should be refused")
+
+    monkeypatch.setattr(plyfile.PlyData, "read", never)
+    path = tmp_path / "bomb.ply"
+    path.write_bytes(data)
+    with guard(), pytest.raises(MeshError, match=words):
+        read_mesh(path)
+
+
+def test_non_integral_ascii_face_indices_are_refused(tmp_path):
+    path = tmp_path / "f.ply"
+    path.write_bytes(
+        ply(VERTEX.format(n=3) + FACE.format(n=1), TRI_DATA.replace(b" 1 2", b" 1.5 2"))
+    )
+    with pytest.raises(MeshError, match="malformed input"):
+        read_mesh(path)
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("v 1_0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "line 1: expected 3 numbers after 'v'"),
+        ("v \u0661 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "line 1: expected 3 numbers"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \u0663\n", "line 4: bad face index"),
+        ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0_3\n", "line 4: bad face index"),
+        ("v " + "1" * 70_000 + " 0 0\n", "line 1: longer than 65536 characters"),
+    ],
+    ids=["1_0", "arabic digit", "arabic index", "index 0_3", "long line"],
+)
+def test_obj_numbers_are_ascii_decimal_and_lines_bounded(tmp_path, text, words):
+    path = tmp_path / "n.obj"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(MeshError, match=words):
+        read_mesh(path)
+
+
+def test_obj_vertices_are_refused_at_the_limit_while_streaming(tmp_path, monkeypatch):
+    monkeypatch.setattr(tracer.limits, "MAX_VERTICES", 3)
+    path = tmp_path / "v.obj"
+    path.write_text("v 0 0 0\n" * 4 + "f 1 2 3\n")
+    with pytest.raises(MeshError, match="4 vertices exceed the limit 3"):
+        read_mesh(path)
+    ply_path = tmp_path / "v.ply"
+    ply_path.write_bytes(ply(VERTEX.format(n=4) + FACE.format(n=1), b"0 0 0\n" + TRI_DATA))
+    with pytest.raises(MeshError, match="4 vertices exceed the limit 3"):
+        read_mesh(ply_path)
+
+
+def many_references(tmp_path, name: str, count: int) -> Path:
+    body = scene_text(
+        "[materials.m]\ncolor = [0.5, 0.5, 0.5]\n[[lights]]\nposition = [0, 5, -5]\nintensity = 1\n"
+        + f'[[objects]]\ntype = "mesh"\nfile = "{name}"\nmaterial = "m"\n' * count
+    )
+    path = tmp_path / "many.toml"
+    path.write_text(body)
+    return path
+
+
+def test_a_mesh_named_many_times_is_read_once_and_counted_each_time(tmp_path, monkeypatch):
+    (tmp_path / "ico.ply").write_bytes(meshgen.ply_bytes(*meshgen.icosphere(1)))  # 80 triangles
+    reads = []
+    real = tracer.loader.read_mesh
+    monkeypatch.setattr(
+        tracer.loader, "read_mesh", lambda *a, **k: reads.append(1) or real(*a, **k)
+    )
+    scene = tracer.load_scene(many_references(tmp_path, "ico.ply", 5))
+    assert len(scene.objects) == 5 and len(reads) == 1
+    monkeypatch.setattr(tracer.limits, "MAX_TRIANGLES", 200)
+    with pytest.raises(tracer.SceneError, match=r"objects\[2\].file: ico.ply: the scene's meshes"):
+        tracer.load_scene(many_references(tmp_path, "ico.ply", 40))
+    assert len(reads) == 2
+
+
+def test_a_second_mesh_gets_only_what_the_first_left(tmp_path, monkeypatch):
+    (tmp_path / "a.ply").write_bytes(meshgen.ply_bytes(*meshgen.icosphere(1)))
+    (tmp_path / "b.ply").write_bytes(meshgen.ply_bytes(*meshgen.icosphere(1)))
+    monkeypatch.setattr(tracer.limits, "MAX_TRIANGLES", 100)
+    text = many_references(tmp_path, "a.ply", 1).read_text()
+    (tmp_path / "two.toml").write_text(
+        text + text[text.index("[[objects]]") :].replace("a.ply", "b.ply")
+    )
+    with pytest.raises(
+        tracer.SceneError, match="80 triangles exceed the limit 100 of the scene's 20"
+    ):
+        tracer.load_scene(tmp_path / "two.toml")

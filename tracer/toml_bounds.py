@@ -1,0 +1,77 @@
+"""Bounds on TOML text checked before `tomllib` parses it (the limits in tracer.limits).
+
+`tomllib` takes time and memory quadratic in a dotted key's parts, recurses per
+nesting level until Python's stack overflows, and turns a 4,300-digit integer into
+a ValueError. Those inputs are refused here, from a cheap look at the text: strings
+and comments are blanked first (their dots, brackets and ``=`` are not structure),
+then the text's structure is measured with regular expressions and numpy, so the
+check costs a few passes over the bytes whatever their shape. The measures are
+conservative: a key's parts are counted as the dots between two of ``= , [ ] { }``
+or a line end, so they also cover inline tables and headers (a number has at most
+one dot, so values never reach the limit).
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from . import limits
+
+# Strings (multi-line first) and comments, as TOML 1.0 delimits them. An unclosed
+# string matches nothing here and stays text, which can only count more structure.
+_STRING_OR_COMMENT = re.compile(
+    r'"""(?:[^"\\]|\\[\s\S]|"(?!""))*""""{0,2}'
+    r"|'''(?:[^']|'(?!''))*''''{0,2}"
+    r'|"(?:[^"\\\n]|\\.)*"'
+    r"|'[^'\n]*'"
+    r"|#[^\n]*"
+)
+_HEADER = re.compile(r"^[ \t]*\[", re.MULTILINE)
+_OPEN = np.frombuffer(b"[{", np.uint8)
+_CLOSE = np.frombuffer(b"]}", np.uint8)
+_DELIMITERS = np.frombuffer(b"=,[]{}\n", np.uint8)
+
+
+def _blank(match: re.Match) -> str:
+    """A string becomes one bare character (and keeps its line breaks); a comment, none."""
+    text = match.group()
+    return "" if text.startswith("#") else "s" + "\n" * text.count("\n")
+
+
+def _line_of(codes: np.ndarray, offset: int) -> int:
+    return int(np.count_nonzero(codes[:offset] == ord("\n"))) + 1
+
+
+def toml_bound_violation(text: str) -> str | None:
+    """Why `text` exceeds a TOML bound (a one-line reason naming the line), or None."""
+    longest = max(text.split("\n"), key=len)
+    if len(longest) > limits.MAX_TOML_LINE_CHARS:
+        line = text.split("\n").index(longest) + 1
+        return (
+            f"line {line}: {len(longest)} characters exceed the line limit"
+            f" {limits.MAX_TOML_LINE_CHARS}"
+        )
+    bare = _STRING_OR_COMMENT.sub(_blank, text)
+    codes = np.frombuffer(bare.encode("utf-8", "surrogatepass"), np.uint8)
+    depth = np.cumsum(np.isin(codes, _OPEN).astype(np.int32) - np.isin(codes, _CLOSE))
+    if depth.size and depth.max() > limits.MAX_TOML_NESTING:
+        return (
+            f"line {_line_of(codes, int(np.argmax(depth > limits.MAX_TOML_NESTING)))}: arrays"
+            f" or tables nested deeper than the limit {limits.MAX_TOML_NESTING}"
+        )
+    # Dots per piece: the running count of dots, differenced at each delimiter.
+    dots = np.concatenate([[0], np.cumsum(codes == ord("."))])
+    ends = np.concatenate([np.flatnonzero(np.isin(codes, _DELIMITERS)), [codes.size]])
+    per_piece = np.diff(dots[ends], prepend=0)
+    if per_piece.size and per_piece.max() + 1 > limits.MAX_TOML_KEY_PARTS:
+        worst = int(np.argmax(per_piece))
+        return (
+            f"line {_line_of(codes, int(ends[worst]))}: a key of {per_piece[worst] + 1}"
+            f" dotted parts exceeds the limit {limits.MAX_TOML_KEY_PARTS}"
+        )
+    keys = bare.count("=") + len(_HEADER.findall(bare))
+    if keys > limits.MAX_TOML_KEYS:
+        return f"{keys} keys and table headers exceed the limit {limits.MAX_TOML_KEYS}"
+    return None
