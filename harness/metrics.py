@@ -2,7 +2,9 @@
 
 - SSIM: scikit-image `structural_similarity` on sRGB-encoded images clipped to
   [0, 1], `channel_axis=2`, `data_range=1`; the full map is kept so that it
-  can be averaged inside a feature's mask.
+  can be averaged inside a feature's mask. Its 7 x 7 window shrinks to the
+  largest odd size an image smaller than that holds, down to 1 x 1 for images
+  of 1 or 2 pixels a side (then SSIM is the luminance term alone).
 - Delta E: colour-science CIEDE2000 on linear sRGB clipped to [0, 1], converted
   to XYZ (D65) and then to Lab.
 Both images are first multiplied by the scene's exposure.
@@ -20,6 +22,8 @@ from tracer.image_io import srgb_encode
 # A pixel "clips" when a channel exceeds 1 after exposure; more than this
 # fraction of clipped pixels hides brightness errors, so the scene gets a warning.
 CLIP_WARNING_FRACTION = 0.01
+# SSIM's window side (DESIGN.md: scikit-image's default 7 x 7).
+SSIM_WINDOW = 7
 
 
 @dataclass(frozen=True)
@@ -65,18 +69,28 @@ def _check_pair(a: np.ndarray, b: np.ndarray) -> None:
         raise ValueError(f"images must both be (H, W, 3); got {a.shape} and {b.shape}")
 
 
+def ssim_window(height: int, width: int) -> int:
+    """SSIM's window side: 7 (DESIGN.md), or for an image narrower than that in either
+    direction the largest odd size that fits it (5, 3, or 1 for images of 1 or 2 pixels)."""
+    smallest = min(height, width, SSIM_WINDOW)
+    return smallest if smallest % 2 else smallest - 1
+
+
 def ssim_map(a: np.ndarray, b: np.ndarray, exposure: float = 1.0) -> np.ndarray:
-    """Per-pixel SSIM of two linear images (mean over channels)."""
+    """Per-pixel SSIM of two linear images (mean over channels), with the window
+    `ssim_window` gives: 7 x 7, smaller only for images smaller than that."""
     from skimage.metrics import structural_similarity
 
     _check_pair(a, b)
     ea = srgb_encode(np.asarray(a, np.float64) * exposure)
     eb = srgb_encode(np.asarray(b, np.float64) * exposure)
-    # SSIM's 7x7 window needs images at least that large; smaller ones use their odd size.
-    win = min(7, *(s if s % 2 else s - 1 for s in a.shape[:2]))
+    win = ssim_window(*a.shape[:2])
+    # A 1 x 1 window has no sample covariance (it divides by n - 1 = 0); its population
+    # variances are 0, so SSIM there is the luminance term alone.
     _, full = structural_similarity(
-        ea, eb, channel_axis=2, data_range=1.0, full=True, win_size=max(win, 3)
-    )
+        ea, eb, channel_axis=2, data_range=1.0, full=True, win_size=win,
+        use_sample_covariance=win > 1,
+    )  # fmt: skip
     return full.mean(axis=2)
 
 

@@ -73,3 +73,17 @@ def test_clipping_fraction():
     a = np.zeros((10, 10, 3))
     a[0, :5, 1] = 2.0
     assert clipped_fraction(a) == pytest.approx(0.05)
+
+
+@pytest.mark.parametrize(
+    ("height", "width", "window"), [(1, 1, 1), (2, 9, 1), (3, 40, 3), (6, 6, 5), (8, 9, 7)]
+)
+def test_images_smaller_than_the_ssim_window_get_a_smaller_odd_one(height, width, window):
+    rng = np.random.default_rng(1)
+    a = rng.random((height, width, 3))
+    same, darker = compare_images(a, a).metrics(), compare_images(a, a * 0.5).metrics()
+    assert same.ssim == pytest.approx(1.0) and same.delta_e_max == 0
+    assert darker.ssim < 0.99 and np.isfinite(darker.ssim)
+    from harness.metrics import ssim_window
+
+    assert ssim_window(height, width) == window

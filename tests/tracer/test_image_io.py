@@ -4,6 +4,14 @@ import numpy as np
 import pytest
 
 import tracer
+from tests.hostile import (
+    SPECIAL_KINDS,
+    exr_declaring,
+    guard,
+    npy_declaring,
+    png_declaring,
+    special_file,
+)
 from tracer.image_io import srgb_decode, srgb_encode
 
 
@@ -53,3 +61,36 @@ def test_an_exr_the_library_left_empty_is_an_error_not_a_file(tmp_path):
     whole = tmp_path / "whole.exr"
     tracer.write_image(np.zeros((2, 2, 3)), whole)
     _check_exr_written(whole, (2, 2, 3))
+
+
+# ---- hostile images (issue 20): special files and declared-huge headers, refused before
+# any pixel is decoded ----
+
+
+@pytest.mark.parametrize("kind", SPECIAL_KINDS)
+@pytest.mark.parametrize("suffix", [".png", ".exr", ".npy"])
+def test_a_special_file_as_image_is_refused(tmp_path, kind, suffix):
+    path = special_file(kind, tmp_path / f"a{suffix}")
+    with guard(), pytest.raises(ValueError, match="expected a regular file"):
+        tracer.read_image(path)
+
+
+@pytest.mark.parametrize(
+    ("name", "write", "words"),
+    [
+        ("a.png", lambda p: p.write_bytes(png_declaring(12000, 12000)), "12000 x 12000 pixels"),
+        ("b.png", lambda p: p.write_bytes(png_declaring(20000, 20000)), "more pixels than"),
+        ("a.npy", lambda p: p.write_bytes(npy_declaring((10**5, 10**5, 3))), "100000 x 100000"),
+        ("b.npy", lambda p: p.write_bytes(npy_declaring((4, 4, 3))), "holds 0 bytes of data"),
+        ("c.npy", lambda p: p.write_bytes(npy_declaring((4, 4, 3), "|O")), "expected a float"),
+        ("a.exr", lambda p: exr_declaring(p, 20000, 20000), "20000 x 20000 pixels"),
+        ("t.exr", lambda p: p.write_text("not an image"), "not an OpenEXR file"),
+        ("t.png", lambda p: p.write_text("not an image"), "not a PNG file"),
+    ],
+)
+def test_image_headers_are_checked_before_decoding(tmp_path, name, write, words):
+    path = tmp_path / name
+    write(path)
+    with guard(), pytest.raises(ValueError, match=words) as info:
+        tracer.read_image(path)
+    assert str(info.value).startswith(str(path)) and "\n" not in str(info.value)
