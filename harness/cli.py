@@ -164,8 +164,7 @@ def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "validate":
         from .commands.validate import validate
 
-        validate(args.scenes, args.allow_outside)
-        return EXIT_OK
+        return EXIT_BAD_INPUT if validate(args.scenes, args.allow_outside) else EXIT_OK
     if args.command == "compare":
         from .commands.compare import compare
 

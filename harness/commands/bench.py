@@ -23,6 +23,7 @@ from ..errors import UsageError
 from ..output_dir import OutputFolder, claim_folder, folder_of
 from ..plots import time_error_plot
 from ..results import SCHEMA, SCHEMA_VERSION, environment, finite_json, write_json
+from ..spp_option import check_spp
 
 
 def _print_scene(record: dict) -> None:
@@ -132,6 +133,8 @@ def run_bench(
     report: str | Path | None = None,
 ) -> dict:
     """Benchmark `scenes` (default: scenes/bench/), print the tables, write the JSON."""
+    for spp in spps:
+        check_spp(spp)
     paths = [Path(p) for p in scenes] or sorted(BENCH_SCENES.glob("*.toml"))
     for p in paths:
         if not p.is_file():

@@ -9,6 +9,7 @@ from tracer.atomic import quote
 from tracer.outputs import refuse_inputs
 
 from ..errors import UsageError
+from ..spp_option import check_spp
 
 
 def export(scene_path: str | Path, output: str | Path, spp: int | None = None) -> Path:
@@ -18,6 +19,8 @@ def export(scene_path: str | Path, output: str | Path, spp: int | None = None) -
     """
     if Path(output).suffix.lower() != ".xml":
         raise UsageError(f"{quote(output)}: expected a .xml output file")
+    if spp is not None:
+        check_spp(spp)
     refuse_inputs(output, [scene_path], "-o")
     scene = tracer.load_scene(scene_path)
     from reference import export_xml
