@@ -24,6 +24,11 @@ GUARD_SECONDS = 10
 GUARD_BYTES = 1 << 30
 
 
+class GuardExpired(Exception):
+    """A guarded call ran past its time (not an OSError, so no reader can take it for a
+    read error and report it as a clean refusal)."""
+
+
 def _address_space() -> int:
     with open("/proc/self/statm") as f:
         return int(f.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
@@ -31,11 +36,11 @@ def _address_space() -> int:
 
 @contextlib.contextmanager
 def guard(seconds: float = GUARD_SECONDS) -> Iterator[None]:
-    """Fail with TimeoutError after `seconds` (a blocked open of a FIFO is interrupted)
+    """Fail with GuardExpired after `seconds` (a blocked open of a FIFO is interrupted)
     and with MemoryError past GUARD_BYTES more address space."""
 
     def expire(signum, frame):
-        raise TimeoutError(f"still running after {seconds} s")
+        raise GuardExpired(f"still running after {seconds} s")
 
     old_handler = signal.signal(signal.SIGALRM, expire)
     soft, hard = resource.getrlimit(resource.RLIMIT_AS)
@@ -73,15 +78,15 @@ SPECIAL_KINDS = ("fifo", "folder", "socket", "zero")
 
 
 def png_declaring(width: int, height: int) -> bytes:
-    """A PNG whose header declares `width` x `height` RGB pixels, with one small
-    compressed row block: a few hundred bytes that would decode to gigabytes."""
+    """A PNG whose header declares `width` x `height` RGB pixels, with a small
+    compressed start of its data: a few hundred bytes that would decode to gigabytes."""
 
     def chunk(kind: bytes, data: bytes) -> bytes:
         body = kind + data
         return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body))
 
     ihdr = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
-    idat = zlib.compress(b"\0" * (3 * width + 1) * 4, 9)
+    idat = zlib.compress(b"\0" * min(3 * width + 1, 1 << 16), 9)  # the first row's start
     return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", idat) + chunk(b"IEND", b"")
 
 
