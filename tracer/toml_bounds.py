@@ -19,14 +19,18 @@ import numpy as np
 
 from . import limits
 
-# Strings (multi-line first) and comments, as TOML 1.0 delimits them. An unclosed
-# string matches nothing here and stays text, which can only count more structure.
+# Strings (multi-line first) and comments, as TOML 1.0 delimits them; then a quote that
+# opens no string, with all the text after it. tomllib stops with a syntax error at such
+# a quote, so only the text before it needs measuring, and taking the rest in one match
+# keeps the scan linear (retrying an unclosed string at every later quote was quadratic:
+# 160 KB of lines of '"\' took 11 s).
 _STRING_OR_COMMENT = re.compile(
     r'"""(?:[^"\\]|\\[\s\S]|"(?!""))*""""{0,2}'
     r"|'''(?:[^']|'(?!''))*''''{0,2}"
     r'|"(?:[^"\\\n]|\\.)*"'
     r"|'[^'\n]*'"
     r"|#[^\n]*"
+    r"""|(?P<unclosed>["'][\s\S]*)"""
 )
 _HEADER = re.compile(r"^[ \t]*\[", re.MULTILINE)
 _OPEN = np.frombuffer(b"[{", np.uint8)
@@ -35,9 +39,12 @@ _DELIMITERS = np.frombuffer(b"=,[]{}\n", np.uint8)
 
 
 def _blank(match: re.Match) -> str:
-    """A string becomes one bare character (and keeps its line breaks); a comment, none."""
+    """A string becomes one bare character (and keeps its line breaks); a comment, or an
+    unclosed string and everything after it, nothing."""
     text = match.group()
-    return "" if text.startswith("#") else "s" + "\n" * text.count("\n")
+    if text.startswith("#") or match.group("unclosed") is not None:
+        return ""
+    return "s" + "\n" * text.count("\n")
 
 
 def _line_of(codes: np.ndarray, offset: int) -> int:

@@ -295,3 +295,11 @@ def test_control_characters_in_keys_and_names_are_quoted():
     assert "\\x1b[31m\\nb.colr: unknown key" in line and "\x1b" not in line and "\n" not in line
     err = tracer.SceneError("a\nb.toml", "k", "m\x1b")
     assert str(err) == "a\\nb.toml: k: m\\x1b"
+
+
+def test_unclosed_strings_keep_the_bounds_check_linear_and_the_text_before_checked():
+    lines = ('"\\' * 2000 + "\n") * 200  # each quote opens a string no line closes
+    with guard(5), pytest.raises(tracer.SceneError, match="TOML syntax error"):
+        load(GOOD + lines)
+    with pytest.raises(tracer.SceneError, match="5 dotted parts"):
+        load(GOOD + "[materials.q]\nb.c.d.e.f = 1\nx = 'unclosed\n")
