@@ -54,6 +54,10 @@ MAX_TOML_KEYS = 100_000
 # covers MAX_TRIANGLES of shared vertices (or 1.6M of unshared triangle soup); 24 bytes
 # each in float64, 120 MB at the limit (10M OBJ ``v`` lines took 2 GB before it).
 MAX_VERTICES = 5_000_000
+# Bytes of one mesh file: the vertex and triangle limits as OBJ with normals and texture
+# coordinates (5M each of v, vn, vt and f lines) take about 700 MB; beyond this a file
+# holds mostly what is never used (comments, other elements), and reading it is minutes.
+MAX_MESH_BYTES = 1 << 30
 # Characters on one OBJ line or PLY header line: a polygon of a thousand corners fits; a
 # file with no newline is never read whole into one string.
 MAX_MESH_LINE_CHARS = 65_536

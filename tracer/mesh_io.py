@@ -89,14 +89,28 @@ def _obj_vertex(args: list[str], line: int) -> tuple[float, float, float]:
 
 
 def _obj_lines(f):
-    """(number, text) of each line, refusing one longer than the limit before it is whole."""
+    """(number, text) of each line, refusing one longer than the limit before it is
+    whole, and a file that grows past MAX_MESH_BYTES while it is read."""
     cap = limits.MAX_MESH_LINE_CHARS
-    number = 0
+    number = total = 0
     while raw := f.readline(cap + 1):
         number += 1
+        total += len(raw)
         if len(raw) > cap:
             raise MeshError(f"line {number}: longer than {cap} characters (the limit)")
+        if total > limits.MAX_MESH_BYTES:
+            raise MeshError(f"more than {limits.MAX_MESH_BYTES} bytes (the limit)")
         yield number, raw
+
+
+def _open_mesh(path: Path) -> BinaryIO:
+    """`path` opened as a regular file of at most MAX_MESH_BYTES."""
+    f = open_regular(path)
+    size = os.fstat(f.fileno()).st_size
+    if size > limits.MAX_MESH_BYTES:
+        f.close()
+        raise MeshError(f"{size} bytes exceed the limit {limits.MAX_MESH_BYTES}")
+    return f
 
 
 def read_obj(path: Path, budget: _Budget | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -106,7 +120,7 @@ def read_obj(path: Path, budget: _Budget | None = None) -> tuple[np.ndarray, np.
     vertices = array("d")
     faces = array("q")
     count = 0
-    with open_regular(path) as raw_file:
+    with _open_mesh(path) as raw_file:
         f = open(raw_file.fileno(), encoding="utf-8", errors="strict", closefd=False)
         for number, raw in _obj_lines(f):
             parts = raw.split("#", 1)[0].split()
@@ -280,7 +294,7 @@ def read_ply(path: Path, budget: _Budget | None = None) -> tuple[np.ndarray, np.
     from plyfile import PlyData, PlyParseError
 
     budget = budget or _Budget(limits.MAX_VERTICES, limits.MAX_TRIANGLES)
-    with open_regular(path) as f:
+    with _open_mesh(path) as f:
         fmt, elements = _ply_header(f)
         data_bytes = os.fstat(f.fileno()).st_size - f.tell()
         _check_ply_header(fmt, elements, data_bytes, budget)

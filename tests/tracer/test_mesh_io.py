@@ -328,3 +328,11 @@ def test_a_second_mesh_gets_only_what_the_first_left(tmp_path, monkeypatch):
         tracer.SceneError, match="80 triangles exceed the limit 100 of the scene's 20"
     ):
         tracer.load_scene(tmp_path / "two.toml")
+
+
+def test_a_mesh_file_beyond_the_byte_limit_is_refused_before_reading(tmp_path, monkeypatch):
+    monkeypatch.setattr(tracer.limits, "MAX_MESH_BYTES", 100)
+    for name, data in (("c.obj", "# comment\n" * 11), ("c.ply", "ply\n" + "comment x\n" * 11)):
+        (tmp_path / name).write_text(data)
+        with pytest.raises(MeshError, match=f"{len(data)} bytes exceed the limit 100"):
+            read_mesh(tmp_path / name)
