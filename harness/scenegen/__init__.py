@@ -11,12 +11,12 @@ profile): `--index I` writes it alone.
 >>> paths = generate(seed=7, count=10, profile="small", out="gen")  # doctest: +SKIP
 
 Modules: `profiles` (the ranges), `draw` (the random scene), `meshes`,
-`toml_text`, `features` (the rule per feature word and the probe), `generate`
+`toml_text`, `features` (the rule per feature word and the probe), `scene`
 (one scene, redrawn until of interest), `population` and `folder` (the output).
 """
 
-from .generate import GeneratedScene, generate_scene
 from .population import draw_seed, generate
 from .profiles import PROFILES, Profile
+from .scene import GeneratedScene, generate_scene
 
 __all__ = ["PROFILES", "GeneratedScene", "Profile", "draw_seed", "generate", "generate_scene"]

@@ -16,9 +16,9 @@ from pathlib import Path
 from harness.errors import UsageError
 
 from .folder import check_folder
-from .generate import GeneratedScene
 from .population import draw_seed, generate
 from .profiles import PROFILES
+from .scene import GeneratedScene
 
 EXIT_OK, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 2, 130
 

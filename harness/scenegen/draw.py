@@ -104,9 +104,10 @@ class _Draw:
 
     # ---- materials ---------------------------------------------------------
 
-    def material(self, mirror_bias: bool = False, two_sided_share: float = 0.1) -> str:
+    def material(self, role: str, mirror_bias: bool = False, two_sided_share: float = 0.1) -> str:
+        """A new material named after the object's role (`sphere-3`): drawn colour, k, sides."""
         rng = self.rng
-        name = f"m{len(self.materials)}"
+        name = f"{role}-{len(self.materials)}"
         body: dict = {"color": _colour(rng, rng.uniform(0.2, 0.9), rng.uniform(0.4, 0.95))}
         kind = rng.random()
         if mirror_bias:
@@ -154,7 +155,7 @@ class _Draw:
                 "type": "sphere",
                 "center": [x, y, z],
                 "radius": r,
-                "material": self.material(self.mirror_scene),
+                "material": self.material("sphere", self.mirror_scene),
             }
         )
 
@@ -186,7 +187,7 @@ class _Draw:
                 "p1": list(p1),
                 "radius": r,
                 "caps": caps,
-                "material": self.material(self.mirror_scene, 0.1 if caps else 0.4),
+                "material": self.material("cylinder", self.mirror_scene, 0.1 if caps else 0.4),
             }
         )
 
@@ -207,7 +208,7 @@ class _Draw:
                 "axis": axis,
                 "center": center,
                 "radius": r,
-                "material": self.material(self.mirror_scene),
+                "material": self.material("pipe", self.mirror_scene),
             }
         )
 
@@ -220,16 +221,16 @@ class _Draw:
         base = np.array([x, 0.0 if self.floor else rng.uniform(0, 1), z])
         apex = base + [0, height, 0] + side * rng.uniform(-0.5, 0.5) * half
         v = [base - side * half, base + side * half, apex]
-        normal = np.cross(v[1] - v[0], v[2] - v[0])
         # Most triangles face the camera; the rest show their (black, or two-sided) back.
-        if (normal @ self.view > 0) != (rng.random() < 0.7):
+        facing = rng.random() < 0.7
+        if (np.cross(v[1] - v[0], v[2] - v[0]) @ self.view > 0) != facing:
             v[1], v[2] = v[2], v[1]
-        two = 0.3 if (normal @ self.view > 0) else 0.6
+        two = 0.2 if facing else 0.6
         self.add(
             {
                 "type": "triangle",
                 "vertices": [list(p) for p in v],
-                "material": self.material(self.mirror_scene, two),
+                "material": self.material("triangle", self.mirror_scene, two),
             }
         )
 
@@ -258,7 +259,13 @@ class _Draw:
         name = f"{self.name}-mesh{len(self.meshes)}{suffix}"
         self.meshes[name] = (v, f)
         two = 0.5 if maker in ("terrain", "mixed-winding") else 0.15
-        self.add({"type": "mesh", "file": name, "material": self.material(self.mirror_scene, two)})
+        self.add(
+            {
+                "type": "mesh",
+                "file": name,
+                "material": self.material("mesh", self.mirror_scene, two),
+            }
+        )
         return len(f)
 
     # ---- planes ------------------------------------------------------------
@@ -269,7 +276,7 @@ class _Draw:
             normal = [0.0, 1.0, 0.0]
             if rng.random() < 0.15:
                 normal = list(_unit([rng.uniform(-0.1, 0.1), 1.0, rng.uniform(-0.1, 0.1)]))
-            floor = self.material(self.mirror_scene and rng.random() < 0.6, 0.05)
+            floor = self.material("floor", self.mirror_scene and rng.random() < 0.6, 0.05)
             self.add({"type": "plane", "normal": normal, "d": 0.0, "material": floor})
         view = _unit(self.view * [1, 0, 1])
         if rng.random() < 0.2:  # a back wall behind the content, facing the camera
@@ -278,13 +285,13 @@ class _Draw:
                     "type": "plane",
                     "normal": list(view),
                     "d": self.region + 1.0,
-                    "material": self.material(False, 0.0),
+                    "material": self.material("wall", False, 0.0),
                 }
             )
         if self.mirror_scene and rng.random() < 0.5:  # facing mirror walls either side
             side = np.cross([0.0, 1.0, 0.0], view)
             for sign in (1.0, -1.0):
-                wall = self.material(True, 0.0)
+                wall = self.material("mirror-wall", True, 0.0)
                 self.add(
                     {
                         "type": "plane",

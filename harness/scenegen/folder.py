@@ -17,6 +17,8 @@ from tracer.atomic import write_bytes_atomic
 MANIFEST = "scenes.json"
 GENERATOR = "harness.scenegen"
 MANIFEST_VERSION = 1
+# Every file the generator writes besides the manifest starts so (scene.scene_name).
+SCENE_PREFIX = "scene-"
 
 
 def claim_folder(out: Path) -> list[str]:
@@ -40,7 +42,9 @@ def check_folder(out: Path) -> list[str]:
         old = json.loads((out / MANIFEST).read_text(encoding="utf-8"))
         if old.get("generator") != GENERATOR:
             raise ValueError
-        return [f for s in old.get("scenes", []) for f in [s["file"], *s.get("meshes", [])]]
+        listed = [f for s in old.get("scenes", []) for f in [s["file"], *s.get("meshes", [])]]
+        # An interrupted run listed nothing yet; its files follow the scene names.
+        return sorted({*listed, *(p.name for p in out.glob(f"{SCENE_PREFIX}*"))})
     except (OSError, ValueError, KeyError, TypeError, AttributeError):
         raise UsageError(
             f"--out {out}: folder is not empty and was not written by {GENERATOR} "

@@ -9,8 +9,8 @@ from pathlib import Path
 from tracer.atomic import write_bytes_atomic
 
 from .folder import MANIFEST, claim_folder, remove_stale, write_manifest
-from .generate import GeneratedScene, generate_scene
 from .profiles import PROFILES
+from .scene import GeneratedScene, generate_scene
 
 # Drawn seeds are 63-bit: any such integer is a valid numpy SeedSequence entropy
 # and fits a JSON number that JavaScript reads exactly only below 2^53, so the

@@ -24,6 +24,7 @@ from tracer.scene import PRIMITIVE_KINDS, Scene
 
 from . import features as rules
 from .draw import SceneSpec, draw_scene
+from .folder import SCENE_PREFIX
 from .meshes import min_triangle_area, ply_bytes
 from .profiles import PROFILES, Profile
 from .toml_text import scene_toml
@@ -65,7 +66,7 @@ class GeneratedScene:
 
 
 def scene_name(index: int) -> str:
-    return f"scene-{index:04d}"
+    return f"{SCENE_PREFIX}{index:04d}"
 
 
 def _rng(seed: int, index: int, profile: Profile, attempt: int) -> np.random.Generator:
@@ -109,7 +110,7 @@ def _try(
     title = f"Generated {prof.name} scene {index} of seed {seed}"
     description = (
         f"python -m harness.scenegen --seed {seed} --profile {prof.name} --index {index} "
-        f"(draw {attempt})"
+        f"--out DIR (draw {attempt} of this index)"
     )
     path = tmp / f"{name}.toml"
     try:
