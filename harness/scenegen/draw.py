@@ -53,6 +53,8 @@ MAX_INFINITE_CYLINDERS = 3
 # (OBJ text of a large mesh is slow to write and to read).
 MAX_MESHES = 4
 PLY_FROM_TRIANGLES = 20_000
+# Lights stay this far (unit frame) above the content's top and off every object.
+LIGHT_CLEARANCE = 0.5
 # Placement tries before an object may overlap another one's footprint.
 PLACEMENT_TRIES = 30
 # A mesh's smallest triangle must exceed the degeneracy bound by this factor
@@ -416,15 +418,36 @@ def _lights(
 
 
 def _light_position(rng: np.random.Generator, d: _Draw, centre: np.ndarray) -> np.ndarray:
-    """A point above the content, outside every solid object."""
+    """A point above the content, clear of every object by LIGHT_CLEARANCE.
+
+    An occluder next to a light is a known divergence of the reference (its
+    shadow rays start an offset away from the light), so lights keep clear.
+    """
+    top = _content_top(d)
     for _ in range(PLACEMENT_TRIES):
         r = d.region * math.sqrt(rng.random())
         a = rng.uniform(0, 2 * math.pi)
         p = np.array([centre[0] + r * math.cos(a), 0.0, centre[2] + r * math.sin(a)])
-        p[1] = rng.uniform(1.5, 3.5) + 0.3 * d.region
-        if not _inside_any(p, d.objects):
+        p[1] = top + LIGHT_CLEARANCE + rng.uniform(0.0, 2.0) + 0.3 * d.region
+        if not _inside_any(p, d.objects, LIGHT_CLEARANCE):
             break
     return p
+
+
+def _content_top(d: _Draw) -> float:
+    """The highest point of the finite objects and horizontal pipes (unit frame)."""
+    tops = [1.0]
+    for body in d.objects:
+        if body["type"] == "sphere" or (body["type"] == "cylinder" and "axis" in body):
+            if body.get("axis") != "y":
+                tops.append(body["center"][1] + body["radius"])
+        elif body["type"] == "cylinder":
+            tops.append(max(body["p0"][1], body["p1"][1]) + body["radius"])
+        elif body["type"] == "triangle":
+            tops.append(max(v[1] for v in body["vertices"]))
+        elif body["type"] == "mesh":
+            tops.append(float(d.meshes[body["file"]][0][:, 1].max()))
+    return max(tops)
 
 
 def _render_settings(rng: np.random.Generator, profile: Profile, d: _Draw) -> dict:
@@ -479,19 +502,21 @@ def _place_object(body: dict, s: float, o: np.ndarray, at) -> None:
 # ---- small helpers --------------------------------------------------------------------
 
 
-def _inside_any(p: np.ndarray, objects: list[dict]) -> bool:
+def _inside_any(p: np.ndarray, objects: list[dict], margin: float = 0.0) -> bool:
+    """Whether `p` lies within `margin` plus 20% of the radius of a sphere or cylinder."""
     for body in objects:
+        reach = body.get("radius", 0.0) * 1.2 + margin
         if body["type"] == "sphere":
-            if np.linalg.norm(p - body["center"]) < body["radius"] * 1.2:
+            if np.linalg.norm(p - body["center"]) < reach:
                 return True
         elif body["type"] == "cylinder" and "axis" in body:
             keep = np.array([c != body["axis"] for c in "xyz"])
-            if np.linalg.norm((p - body["center"])[keep]) < body["radius"] * 1.2:
+            if np.linalg.norm((p - body["center"])[keep]) < reach:
                 return True
         elif body["type"] == "cylinder":
             a, b = np.asarray(body["p0"]), np.asarray(body["p1"])
             t = np.clip((p - a) @ (b - a) / ((b - a) @ (b - a)), 0, 1)
-            if np.linalg.norm(p - a - t * (b - a)) < body["radius"] * 1.2:
+            if np.linalg.norm(p - a - t * (b - a)) < reach:
                 return True
     return False
 
