@@ -178,3 +178,12 @@ def test_bench_draws_stay_in_the_profile():
         side = int(render["spp"] ** 0.5)
         assert side * side == render["spp"] and 16 <= render["spp"] <= 1024
         assert 1 <= render["max_depth"] <= bench.max_depth
+
+
+def test_index_writes_that_scene_alone(tmp_path, capsys):
+    assert main(["--seed", "77", "--index", "3", "--out", str(tmp_path), "--quiet"]) == 0
+    manifest = json.loads((tmp_path / "scenes.json").read_text())
+    assert [r["index"] for r in manifest["scenes"]] == [3]
+    toml = (tmp_path / "scene-0003.toml").read_text()
+    assert toml == generate_scene(77, 3, "small").toml
+    assert sorted(p.name for p in tmp_path.glob("*.toml")) == ["scene-0003.toml"]
