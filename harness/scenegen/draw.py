@@ -92,7 +92,8 @@ class _Draw:
         self.floor = rng.random() < FLOOR_SHARE
         count = _log_uniform_int(rng, *profile.objects)
         self.count = count
-        # Objects cover about 40% of a disc of this radius.
+        # The floor disc holding the objects grows as sqrt(count): the same density
+        # for 2 or 2,000 objects, with room between them (`spot`).
         self.region = 0.6 + 0.5 * math.sqrt(count)
         azimuth = rng.uniform(0, 2 * math.pi)
         elevation = math.radians(rng.uniform(8, 50))
@@ -311,11 +312,12 @@ def draw_scene(rng: np.random.Generator, profile: Profile, name: str) -> SceneSp
     budget = min(profile.max_triangles, _log_uniform_int(rng, 100, profile.max_triangles))
     kinds, weights = list(KIND_WEIGHTS), np.array(list(KIND_WEIGHTS.values()))
     analytic = max(1, d.count - len(d.objects))
+    pipes = 0
     for _ in range(analytic):
         kind = str(rng.choice(kinds, p=weights / weights.sum()))
-        pipes = sum("axis" in b for b in d.objects)
-        if kind == "cylinder-infinite" and pipes >= MAX_INFINITE_CYLINDERS:
-            kind = "sphere"
+        if kind == "cylinder-infinite":
+            pipes += 1
+            kind = kind if pipes <= MAX_INFINITE_CYLINDERS else "sphere"
         if kind == "mesh":
             if budget >= 20 and len(d.meshes) < MAX_MESHES:
                 budget -= d.mesh(budget)
