@@ -285,4 +285,4 @@ def write_report(
         staged["index.html"] = staging / "index.html"  # last: it names the others
         folder.install(staged, REPORT_WRITER)
     folder.remove_stale(REPORT_WRITER, staged)
-    return out_dir / "index.html"
+    return folder.path / "index.html"

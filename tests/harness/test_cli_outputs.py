@@ -28,7 +28,7 @@ MANIFEST = ".tracer-manifest.json"
 @pytest.fixture
 def no_mitsuba(monkeypatch):
     """conform's per-scene work replaced by a synthetic result: no renderer needed."""
-    monkeypatch.setattr(conform, "_run_one", lambda task: scene_result("sphere", "ok", False))
+    monkeypatch.setattr(conform, "_judge", lambda task: scene_result("sphere", "ok", False))
 
 
 def _listed(folder: Path) -> set[str]:
@@ -215,7 +215,7 @@ def test_a_full_disk_is_one_line_the_old_image_kept(tmp_path, monkeypatch, capsy
 
 
 def test_conform_json_is_checked_before_rendering(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(conform, "_run_one", lambda task: pytest.fail("rendered first"))
+    monkeypatch.setattr(conform, "_judge", lambda task: pytest.fail("rendered first"))
     (tmp_path / "r.json").mkdir()
     assert main(["conform", str(SCENE), "--json", str(tmp_path / "r.json")]) == 2
     assert "is a folder, not a file" in _one_line_error(capsys)

@@ -22,7 +22,7 @@ SCENE = Path(__file__).parents[2] / "scenes" / "sphere-one-light.toml"
 @pytest.fixture
 def no_mitsuba(monkeypatch):
     """conform's per-scene work replaced by a synthetic result: no renderer needed."""
-    monkeypatch.setattr(conform, "_run_one", lambda task: scene_result("sphere", "ok", False))
+    monkeypatch.setattr(conform, "_judge", lambda task: scene_result("sphere", "ok", False))
 
 
 def _tree(folder: Path) -> dict[str, tuple[bytes, int]]:

@@ -101,7 +101,7 @@ commands = st.sampled_from(["render", "conform --json", "conform --report"])
 
 @pytest.fixture
 def no_mitsuba(monkeypatch):
-    monkeypatch.setattr(conform, "_run_one", lambda task: scene_result("sphere", "ok", False))
+    monkeypatch.setattr(conform, "_judge", lambda task: scene_result("sphere", "ok", False))
 
 
 def _run(args: list[str]) -> int:

@@ -46,8 +46,7 @@ def test_write_report_replaces_its_own_files(tmp_path):
     suite, record = synthetic_suite()
     out = tmp_path / "report"
     write_report(suite, record, out)
-    stale = out / "images" / "good-scene.tracer.png"
-    assert stale.exists()
+    (stale,) = (out / "images").glob("good-scene-*.tracer.png")  # named by the scene's id
     index = write_report(suite, record, out, failures_only=True)  # good-scene left out
     assert index.exists() and not stale.exists()
     results = json.loads((out / "results.json").read_text())
