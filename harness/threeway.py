@@ -1,6 +1,6 @@
 """Three opinions of one scene: the tracer, Mitsuba and the float64 oracle, at one small size.
 
-`python -m harness.oracle SCENES... [--size 64x48] [--spp 16] [--mitsuba]` renders
+`python -m harness.oracle SCENES... [--size 64x48] [--spp 16] [--mitsuba] [--offset X]` renders
 each scene with the oracle (`harness.oracle`), with the tracer on a copy of the
 scene resized to the same size (same camera, fov across the width kept) and,
 with `--mitsuba`, with Mitsuba (`reference.cached_reference`, cached in
@@ -8,7 +8,9 @@ with `--mitsuba`, with Mitsuba (`reference.cached_reference`, cached in
 the oracle's own noise (two oracle renders of independent seeds) and, where the
 tracer and Mitsuba disagree by more than that noise, which one the oracle sides
 with. Scenes outside the oracle's scope (over `harness.oracle.MAX_TRIANGLES`
-triangles) are skipped and counted.
+triangles) are skipped and counted. `--offset X` first moves every scene X units
+along each axis (`harness.translate`): the model's image stays, the numerics' errors
+grow (Mitsuba's float32 ray offset among them).
 
 Exit status 0 (a measurement, not a gate), 2 on bad usage or a bad scene file
 (one line on stderr, nothing rendered), 130 when interrupted.
@@ -17,6 +19,7 @@ Exit status 0 (a measurement, not a gate), 2 on bad usage or a bad scene file
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from collections.abc import Sequence
@@ -31,15 +34,16 @@ from tracer.scene import Scene
 from .errors import UsageError
 from .metrics import delta_e_map
 from .oracle import MAX_TRIANGLES, in_scope, render_oracle, triangle_count
+from .translate import translated
 
 DEFAULT_SIZE = (64, 48)
 DEFAULT_SPP = 16
 # The oracle's noise is the Delta E mean between renders of these two seeds.
 NOISE_SEEDS = (0, 1)
-# Two correct renderers at equal spp differ by about the oracle's two-seed figure;
-# over the suite at 64x48 16 spp the ratio (tracer-oracle, and tracer seed 0 against
-# seed 1, over oracle seed 0 against 1) ranged 0.85-1.30. So a renderer agrees with
-# the oracle, and two renderers agree, up to this multiple of the oracle's noise.
+# Two correct renderers at equal spp differ by about the oracle's two-seed figure: over
+# the 27 suite scenes that agree (all but hard-occluder-near-light), at 64x48, each pair
+# over the oracle's noise ranged 0.82-1.34 at 16 spp and 0.72-1.27 at 256 spp. So a
+# renderer agrees with the oracle, and two renderers agree, up to this multiple of it.
 NOISE_MARGIN = 1.5
 
 
@@ -53,6 +57,7 @@ class ThreeWay:
     tracer_oracle: float
     mitsuba_oracle: float | None = None
     tracer_mitsuba: float | None = None
+    offset: float = 0.0  # the scene moved this far along each axis first
 
     @property
     def sides_with(self) -> str:
@@ -92,6 +97,7 @@ def compare_three(
     height: int = DEFAULT_SIZE[1],
     spp: int = DEFAULT_SPP,
     mitsuba: bool = False,
+    offset: float = 0.0,
 ) -> ThreeWay:
     """Render `scene` with the oracle, the tracer and (optionally) Mitsuba; compare them.
 
@@ -100,6 +106,7 @@ def compare_three(
     scene : a loaded scene within the oracle's scope (`harness.oracle.in_scope`).
     width, height, spp : the common size and samples per pixel.
     mitsuba : also render with Mitsuba (needs the `reference` package).
+    offset : move the scene this far along each axis first (`harness.translate`).
 
     Examples
     --------
@@ -107,6 +114,7 @@ def compare_three(
     0.21
     """
     exposure = scene.gate.exposure
+    path, scene = scene.path, translated(scene, offset)
     start = time.perf_counter()
     oracle = render_oracle(scene, width, height, spp, seed=NOISE_SEEDS[0])
     seconds = time.perf_counter() - start
@@ -114,7 +122,8 @@ def compare_three(
     small = resized(scene, width, height)
     traced = tracer.render(small, spp=spp).image
     result = ThreeWay(
-        scene=str(scene.path),
+        scene=str(path),
+        offset=offset,
         oracle_seconds=seconds,
         oracle_noise=_delta_e(oracle, second, exposure),
         tracer_oracle=_delta_e(traced, oracle, exposure),
@@ -145,8 +154,9 @@ HEADER = (
 
 def format_row(r: ThreeWay) -> str:
     """One line of the table: Delta E means, the oracle's noise and time, the verdict."""
+    name = Path(r.scene).stem + (f" @{r.offset:g}" if r.offset else "")
     return (
-        f"{Path(r.scene).stem:40s} {r.oracle_seconds:8.2f} {r.oracle_noise:7.4f} "
+        f"{name:40s} {r.oracle_seconds:8.2f} {r.oracle_noise:7.4f} "
         f"{r.tracer_oracle:7.4f} {_figure(r.mitsuba_oracle):>7s} {_figure(r.tracer_mitsuba):>7s}"
         f"  {r.sides_with}"
     )
@@ -185,6 +195,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--size", default="x".join(map(str, DEFAULT_SIZE)), help="WIDTHxHEIGHT")
     p.add_argument("--spp", type=int, default=DEFAULT_SPP, help="samples per pixel (n x n)")
     p.add_argument("--mitsuba", action="store_true", help="also render with Mitsuba (cached)")
+    p.add_argument("--offset", type=float, default=0.0, help="move each scene X along each axis")
     return p
 
 
@@ -194,13 +205,16 @@ def run(argv: Sequence[str] | None = None) -> int:
     width, height = parse_size(args.size)
     if args.spp < 1 or round(args.spp**0.5) ** 2 != args.spp:
         raise UsageError(f"--spp: expected a perfect square, got {args.spp}")
+    if not math.isfinite(args.offset):
+        raise UsageError(f"--offset: expected a finite number, got {args.offset}")
     scenes = [tracer.load_scene(f) for f in _scene_files(args.scenes)]
     skipped = [s for s in scenes if not in_scope(s)]
     print(f"{width}x{height}, {args.spp} spp; Delta E means (T tracer, M Mitsuba, O oracle)")
     print(HEADER, flush=True)
     for scene in scenes:
         if in_scope(scene):
-            print(format_row(compare_three(scene, width, height, args.spp, args.mitsuba)))
+            row = compare_three(scene, width, height, args.spp, args.mitsuba, args.offset)
+            print(format_row(row), flush=True)
     names = ", ".join(f"{s.path.stem} ({triangle_count(s)})" for s in skipped)
     print(
         f"{len(scenes) - len(skipped)} compared, {len(skipped)} skipped over "

@@ -372,7 +372,7 @@ def test_scope_is_the_triangle_count(tmp_path):
 
 # --- Against the tracer -----------------------------------------------------------------
 # At 64x48 and 16 spp, two correct renderers differ by about the oracle's own two-seed
-# Delta E; over the suite the tracer sat at 0.85-1.30 times it (`NOISE_MARGIN`, 1.5).
+# Delta E; over the suite the tracer sat at 0.82-1.30 times it (`NOISE_MARGIN`, 1.5).
 AGAINST_TRACER = ["sphere-one-light", "shadows-every-kind", "interreflection", "two-sided"]
 
 
@@ -408,3 +408,14 @@ def test_command_prints_and_counts(tmp_path, capsys):
     assert "sphere-one-light" in out and "1 compared, 0 skipped" in out
     assert main([str(SCENES / "sphere-one-light.toml"), "--size", "16by12"]) == 2
     assert "--size" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_the_oracle_sides_with_the_tracer_where_mitsuba_drops_an_occluder():
+    # Mitsuba's shadow epsilon misses the occluder 1e-4 from the light (DESIGN.md's
+    # known divergence); at 2000 units out its ray offset also moves contact shadows.
+    pytest.importorskip("mitsuba")
+    near_light = tracer.load_scene(SCENES / "hard-occluder-near-light.toml")
+    assert compare_three(near_light, 64, 48, 16, mitsuba=True).sides_with == "tracer"
+    far = compare_three(tracer.load_scene(SCENES / "plane-shadow.toml"), 64, 48, 16, True, 2000.0)
+    assert far.sides_with == "tracer", far
