@@ -354,8 +354,7 @@ def test_size_and_spp_are_checked(tmp_path):
         render_oracle(scene, spp=8)
 
 
-def test_scope_is_the_triangle_count(tmp_path):
-    assert in_scope(tracer.load_scene(SCENES / "mesh-torus.toml"))
+def _big_mesh_scene(tmp_path) -> tracer.Scene:
     side = 72  # a grid of 71 x 71 cells, two triangles each: 10,082
     grid = "".join(f"v {i} {j} 0\n" for i in range(side) for j in range(side))
     faces = "".join(
@@ -363,7 +362,12 @@ def test_scope_is_the_triangle_count(tmp_path):
         for a in (i * side + j + 1 for i in range(side - 1) for j in range(side - 1))
     )
     (tmp_path / "big.obj").write_text(grid + faces)
-    big = _scene(tmp_path, "[[objects]]\ntype = 'mesh'\nfile = 'big.obj'\nmaterial = 'm'")
+    return _scene(tmp_path, "[[objects]]\ntype = 'mesh'\nfile = 'big.obj'\nmaterial = 'm'")
+
+
+def test_scope_is_the_triangle_count(tmp_path):
+    assert in_scope(tracer.load_scene(SCENES / "mesh-torus.toml"))
+    big = _big_mesh_scene(tmp_path)
     assert triangle_count(big) == 2 * 71 * 71 > MAX_TRIANGLES
     assert not in_scope(big)
     with pytest.raises(ValueError, match="triangles"):
@@ -403,9 +407,11 @@ def test_sides_with(tm, to, mo, verdict):
 
 
 def test_command_prints_and_counts(tmp_path, capsys):
-    assert main([str(SCENES / "sphere-one-light.toml"), "--size", "16x12", "--spp", "4"]) == 0
+    big = _big_mesh_scene(tmp_path).path
+    args = [str(SCENES / "sphere-one-light.toml"), str(big), "--size", "16x12", "--spp", "4"]
+    assert main(args) == 0
     out = capsys.readouterr().out
-    assert "sphere-one-light" in out and "1 compared, 0 skipped" in out
+    assert "sphere-one-light" in out and "1 compared, 1 skipped" in out and "(10082)" in out
     assert main([str(SCENES / "sphere-one-light.toml"), "--size", "16by12"]) == 2
     assert "--size" in capsys.readouterr().err
 
