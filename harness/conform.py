@@ -23,6 +23,7 @@ from .errors import BadInputs
 from .feature_masks import feature_mask, has_own_mask
 from .gates import Limits, limits_for
 from .metrics import CLIP_WARNING_FRACTION, ComparisonMaps, Metrics, compare_images
+from .noise_gate import Bias, halves_replica, measure_bias, predicted_maps, tracer_replica
 
 # Mitsuba's samples per pixel in the suite. Anti-aliased edges are the only
 # noisy pixels of a Whitted image; at 1024 spp the reference's edge noise is
@@ -38,6 +39,11 @@ SUITE_SEED = 0
 # passes of 2.5 s); ten minutes leaves 15 times that for -j contention and slow
 # CI machines, yet ends a scene that hangs (or one at the limits, hours long).
 SCENE_TIMEOUT_SECONDS = 600.0
+# The seed of the tracer's second render, which only estimates its noise.
+NOISE_SEED = SUITE_SEED + 1
+# Seeds of the reference's two independent halves (the passes of seed s use
+# s + i * a large odd stride, so the halves never share a pass's seed).
+REFERENCE_HALF_SEEDS = (0, 1)
 
 
 @dataclass(frozen=True)
@@ -48,6 +54,10 @@ class FeatureVerdict:
     pixels_tracer: int  # pixels of the feature's mask in the tracer's image
     pixels_reference: int
     failures: tuple[str, ...]
+    # What the two renderers' noise alone gives inside the mask, and the bias
+    # test (`harness.noise_gate`); None where no noise was estimated.
+    predicted: Metrics | None = None
+    bias: Bias | None = None
 
 
 @dataclass(eq=False)
@@ -76,27 +86,112 @@ class SceneResult:
     images: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
     # Why the scene could not be judged (an internal error or its time budget); None if judged.
     error: str | None = None
+    overall_predicted: Metrics | None = None  # as in FeatureVerdict, for the whole image
+    overall_bias: Bias | None = None
 
     @property
     def failed_features(self) -> list[str]:
         return [f for f, v in self.verdicts.items() if not v.passed]
 
 
-def _judge_feature(
-    feature: str, result: tracer.RenderResult, ref, maps: ComparisonMaps, limits: Limits
-) -> FeatureVerdict:
-    mine, theirs = feature_mask(feature, result), feature_mask(feature, ref)
-    union = mine | theirs
-    metrics = maps.metrics(union)
-    failures = []
+@dataclass(frozen=True, eq=False)
+class Estimate:
+    """One renderer's image with its noise replica and its masks (`harness.noise_gate`)."""
+
+    image: np.ndarray
+    noise: np.ndarray
+    pair: tuple[np.ndarray, np.ndarray]  # the two renders its noise is measured from
+    kinds: np.ndarray
+    shadowed: np.ndarray
+    reflected: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Judge:
+    """Everything a verdict reads: both estimates, their maps and predicted maps, the limits."""
+
+    tracer: Estimate
+    reference: Estimate
+    maps: ComparisonMaps
+    predicted: ComparisonMaps  # what the noise alone gives (noise_gate.predicted_maps)
+    limits: Limits
+
+    def judge(self, mask: np.ndarray | None) -> tuple[Metrics, Metrics, Bias, list[str]]:
+        """Figures, predicted figures, bias and failures inside `mask` (None: all pixels)."""
+        metrics, predicted = self.maps.metrics(mask), self.predicted.metrics(mask)
+        noise = self.tracer.noise + self.reference.noise
+        bias = measure_bias(
+            self.tracer.image, self.reference.image, noise, mask, self.limits.bias_max
+        )
+        failures = self.limits.failures(metrics, predicted)
+        if bias.failed:
+            failures.append(bias.describe())
+        return metrics, predicted, bias, failures
+
+
+def _judge_feature(feature: str, j: Judge) -> FeatureVerdict:
+    mine, theirs = feature_mask(feature, j.tracer), feature_mask(feature, j.reference)
+    metrics, predicted, bias, failures = j.judge(mine | theirs)
+    failures = [f"{feature}: {f}" for f in failures]
     if has_own_mask(feature):
         for who, mask in (("tracer", mine), ("reference", theirs)):
             if not mask.any():
-                failures.append(f"{feature}: empty mask in the {who}")
-    failures += [f"{feature}: {f}" for f in limits.failures(metrics)]
+                failures.insert(0, f"{feature}: empty mask in the {who}")
     return FeatureVerdict(
-        feature, not failures, metrics, int(mine.sum()), int(theirs.sum()), tuple(failures)
+        feature,
+        not failures,
+        metrics,
+        int(mine.sum()),
+        int(theirs.sum()),
+        tuple(failures),
+        predicted,
+        bias,
     )
+
+
+def _tracer_estimate(
+    scene: tracer.Scene, spp, faults, adaptive, left=lambda: None
+) -> tuple[Estimate, object]:
+    """The judged render (seed SUITE_SEED) and its noise replica from a second seed;
+    `left()` is the time budget left for each render (None: no limit)."""
+
+    def render(seed: int) -> tracer.RenderResult:
+        return tracer.render(
+            scene, spp=spp, seed=seed, faults=faults, adaptive=adaptive, timeout=left()
+        )
+
+    first, second = render(SUITE_SEED), render(NOISE_SEED)
+    noise = tracer_replica(first.image, second.image)
+    pair = (first.image, second.image)
+    return Estimate(first.image, noise, pair, first.kinds, first.shadowed, first.reflected), first
+
+
+def _reference_estimate(scene: tracer.Scene, spp: int, variant, refresh) -> tuple[Estimate, dict]:
+    """The mean of two independent cached halves of `spp`, their replica and masks' union."""
+    from reference import cached_reference
+
+    half = max(1, spp // 2)
+    a, b = (
+        cached_reference(scene, spp=half, seed=seed, variant=variant, refresh=refresh)
+        for seed in REFERENCE_HALF_SEEDS
+    )
+    image = ((a.image.astype(np.float64) + b.image) / 2.0).astype(np.float32)
+    estimate = Estimate(
+        image,
+        halves_replica(a.image, b.image),
+        (a.image, b.image),
+        a.kinds | b.kinds,
+        a.shadowed | b.shadowed,
+        a.reflected | b.reflected,
+    )
+    about = {
+        "seconds": a.seconds + b.seconds,
+        "cached": bool(getattr(a, "from_cache", False) and getattr(b, "from_cache", False)),
+        "variant": a.variant,
+        "mitsuba_version": a.mitsuba_version,
+        "spp": a.spp + b.spp,
+    }
+    return estimate, about
 
 
 def _warnings(scene: tracer.Scene, maps: ComparisonMaps) -> list[str]:
@@ -124,37 +219,36 @@ def conform_scene(
     """Render `scene` with both renderers and judge it against its gates; `adaptive`
     renders the tracer's image in its adaptive mode, judged by the same gates.
 
-    Both renders together stop at `timeout` seconds with `tracer.render.RenderTimeout`.
+    Both renderers' renders together stop at `timeout` seconds with
+    `tracer.render.RenderTimeout`.
     """
-    from reference import cached_reference
     from reference.render import time_budget
 
     faults = tuple(faults)
-    start = time.monotonic()
-    result = tracer.render(
-        scene, spp=spp, seed=SUITE_SEED, faults=faults, adaptive=adaptive, timeout=timeout
-    )
-    left = None if timeout is None else max(timeout - (time.monotonic() - start), 1e-3)
-    with time_budget(left):
-        ref = cached_reference(
-            scene,
-            spp=max(reference_spp, spp or scene.render.spp),
-            variant=variant,
-            refresh=refresh,
+    deadline = None if timeout is None else time.monotonic() + timeout
+
+    def left() -> float | None:
+        return None if deadline is None else max(deadline - time.monotonic(), 1e-3)
+
+    mine, result = _tracer_estimate(scene, spp, faults, adaptive, left)
+    with time_budget(left()):
+        theirs, about = _reference_estimate(
+            scene, max(reference_spp, spp or scene.render.spp), variant, refresh
         )
     exposure = scene.gate.exposure
-    maps = compare_images(result.image, ref.image, exposure)
-    limits = limits_for(scene.gate)
-    overall = maps.metrics()
-    failures = [f"image: {f}" for f in limits.failures(overall)]
-    verdicts = {f: _judge_feature(f, result, ref, maps, limits) for f in scene.info.features}
+    maps = compare_images(mine.image, theirs.image, exposure)
+    predicted = predicted_maps(mine.pair, theirs.pair, exposure)
+    j = Judge(mine, theirs, maps, predicted, limits_for(scene.gate))
+    overall, overall_predicted, overall_bias, image_failures = j.judge(None)
+    failures = [f"image: {f}" for f in image_failures]
+    verdicts = {f: _judge_feature(f, j) for f in scene.info.features}
     for v in verdicts.values():
         failures += v.failures
     images = {}
     if keep_images:
         images = {
             "tracer": result.image,
-            "reference": ref.image,
+            "reference": theirs.image,
             "delta_e": maps.delta_e.astype(np.float32),
             "ssim": maps.ssim.astype(np.float32),
         }
@@ -164,19 +258,21 @@ def conform_scene(
         description=scene.info.description,
         features=scene.info.features,
         passed=not failures,
-        limits=limits,
+        limits=j.limits,
         exposure=exposure,
         overall=overall,
         verdicts=verdicts,
         failures=tuple(failures),
+        overall_predicted=overall_predicted,
+        overall_bias=overall_bias,
         warnings=tuple(_warnings(scene, maps)),
         tracer_seconds=result.seconds,
-        reference_seconds=ref.seconds,
-        reference_cached=bool(getattr(ref, "from_cache", False)),
-        reference_variant=ref.variant,
-        mitsuba_version=ref.mitsuba_version,
+        reference_seconds=about["seconds"],
+        reference_cached=about["cached"],
+        reference_variant=about["variant"],
+        mitsuba_version=about["mitsuba_version"],
         spp=result.spp,
-        reference_spp=ref.spp,
+        reference_spp=about["spp"],
         faults=faults,
         images=images,
     )

@@ -85,6 +85,11 @@ def finite_json(x: Any) -> Any:
     return x
 
 
+def _optional(figures: Any) -> dict[str, Any] | None:
+    """A noise prediction or bias test as a dict; None where none was made."""
+    return None if figures is None else asdict(figures)
+
+
 def scene_record(s: SceneResult, scene_id: str) -> dict[str, Any]:
     """One scene's figures, under its run-wide `scene_id`."""
     return {
@@ -99,6 +104,8 @@ def scene_record(s: SceneResult, scene_id: str) -> dict[str, Any]:
         "warnings": list(s.warnings),
         "gate": {**s.limits.as_dict(), "exposure": s.exposure},
         "metrics": s.overall.as_dict(),
+        "predicted": _optional(s.overall_predicted),
+        "bias": _optional(s.overall_bias),
         "feature_verdicts": {
             f: {
                 "passed": v.passed,
@@ -106,6 +113,8 @@ def scene_record(s: SceneResult, scene_id: str) -> dict[str, Any]:
                 "pixels_reference": v.pixels_reference,
                 "failures": list(v.failures),
                 **asdict(v.metrics),
+                "predicted": _optional(v.predicted),
+                "bias": _optional(v.bias),
             }
             for f, v in s.verdicts.items()
         },

@@ -40,7 +40,7 @@ checked from PLY headers and while an OBJ streams, before the data is held.
 | [[objects]]   | see `_OBJECT_KEYS`; every object names a `material` |    |
 |               | plane d      | abs(d) / abs(normal) <= 1e9 |         |
 |               | mesh file    | .obj/.ply in the scene's folder |     |
-| [gate]        | ssim_min, delta_e_mean_max, delta_e_p99_max, exposure, reason |  |
+| [gate]        | ssim_min, delta_e_mean_max, delta_e_p99_max, bias_max, exposure, reason | |
 """
 
 from __future__ import annotations
@@ -102,7 +102,14 @@ _CAMERA_KEYS = ("position", "look_at", "up", "fov", "width", "height")
 _RENDER_KEYS = ("spp", "max_depth", "background", "falloff")
 _MATERIAL_KEYS = ("color", "reflectivity", "mirror_color", "two_sided")
 _LIGHT_KEYS = ("type", "position", "color", "intensity")
-_GATE_KEYS = ("ssim_min", "delta_e_mean_max", "delta_e_p99_max", "exposure", "reason")
+_GATE_KEYS = (
+    "ssim_min",
+    "delta_e_mean_max",
+    "delta_e_p99_max",
+    "bias_max",
+    "exposure",
+    "reason",
+)
 _OBJECT_KEYS = {
     "sphere": ("type", "center", "radius", "material"),
     "plane": ("type", "normal", "d", "material"),
@@ -509,10 +516,13 @@ def _gate(ctx: _Ctx, table: dict[str, Any]) -> Gate:
         ssim_min=_get(table, ctx, "ssim_min", unit, None),
         delta_e_mean_max=_get(table, ctx, "delta_e_mean_max", nonneg, None),
         delta_e_p99_max=_get(table, ctx, "delta_e_p99_max", nonneg, None),
+        bias_max=_get(table, ctx, "bias_max", nonneg, None),
         exposure=_get(table, ctx, "exposure", lambda c, v: _positive(c, v, 1e9), 1.0),
         reason=_get(table, ctx, "reason", _string, None),
     )
-    overrides = any(k in table for k in ("ssim_min", "delta_e_mean_max", "delta_e_p99_max"))
+    overrides = any(
+        k in table for k in ("ssim_min", "delta_e_mean_max", "delta_e_p99_max", "bias_max")
+    )
     if overrides and not (gate.reason or "").strip():
         raise ctx.sub("reason").fail("a gate override needs a reason saying why")
     return gate

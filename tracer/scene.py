@@ -142,6 +142,7 @@ class Gate:
     ssim_min: float | None = None
     delta_e_mean_max: float | None = None
     delta_e_p99_max: float | None = None
+    bias_max: float | None = None  # largest mean relative bias inside a mask
     exposure: float = 1.0
     reason: str | None = None
 
