@@ -21,7 +21,7 @@ import tracer
 from harness.errors import UsageError
 
 from .check import check_lines, disagreement_lines, scan, select_scenes, update
-from .library import default_file, load, note_lines
+from .library import default_file, grid_digest, load, note_lines
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -69,7 +69,9 @@ def _run(args: argparse.Namespace) -> int:
         sys.stdout.flush()
 
     s = scan(paths, args.full, args.plant_fault, on_scene)
+    entries = sum(len(m) for m in s.digests.values())
     print(f"{len(s.digests)} scenes, {s.renders} renders in {s.seconds:.1f} s")
+    print(f"grid digest {grid_digest(s.digests)} over {entries} scene x mode entries")
     if args.update:
         for line in disagreement_lines(s):
             print(line)

@@ -12,6 +12,7 @@ scene and mode with its arrays and pixels, and the reason given.
 
 from __future__ import annotations
 
+import hashlib
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,7 +20,7 @@ from pathlib import Path
 import tracer
 from tracer.atomic import write_bytes_atomic
 
-from .digest import ARRAYS, Change, RenderDigest, compare
+from .digest import ARRAYS, DIGEST_HEX, Change, RenderDigest, compare
 from .grid import REPO, SPPS, THREADS, box_tests, image_modes
 
 FORMAT = 1
@@ -33,6 +34,15 @@ APPROVE_HINT = (
 )
 
 Digests = dict[str, dict[str, RenderDigest]]  # scene -> image mode -> digest
+
+
+def grid_digest(digests: Digests) -> str:
+    """One digest over every entry (scene, mode, digest): the figure a commit can quote."""
+    h = hashlib.sha256()
+    for scene, modes in sorted(digests.items()):
+        for mode, d in modes.items():
+            h.update(f"{scene} {mode} {d.digest}\n".encode())
+    return h.hexdigest()[:DIGEST_HEX]
 
 
 def default_file(full: bool) -> Path:
@@ -63,6 +73,7 @@ class Library:
             "box_tests": list(box_tests()),
             "image_modes": [m.name for m in image_modes()],
             "arrays": list(ARRAYS),
+            "grid_digest": grid_digest(self.digests),
             "approval": self.approval,
         }
         lines = [json.dumps(head, indent=1)[:-2] + ',\n "digests": {']

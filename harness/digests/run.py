@@ -63,9 +63,10 @@ def render_variant(
         )
 
 
-def _disagreement(
+def disagreement(
     ref: tracer.RenderResult, other: tracer.RenderResult, ref_v: Variant, v: Variant
 ) -> Disagreement | None:
+    """None where `other` (by variant `v`) has `ref`'s bytes (and rays, where `v` keeps them)."""
     arrays, pixels = pixels_differing(ref, other)
     rays = (ref.rays, other.rays) if v.same_rays and ref.rays != other.rays else None
     if not arrays and rays is None:
@@ -81,7 +82,7 @@ def render_mode(scene: tracer.Scene, mode: ImageMode, faults: Sequence[str] = ()
     for v in todo[1:]:
         other = render_variant(scene, mode, v, faults)
         result.seconds += other.seconds
-        if d := _disagreement(ref, other, todo[0], v):
+        if d := disagreement(ref, other, todo[0], v):
             result.disagreements.append(d)
     return result
 

@@ -15,9 +15,9 @@ import pytest
 
 from harness.digests.check import Scan, check_lines, long_side, update
 from harness.digests.digest import compare, digest_render
-from harness.digests.grid import ImageMode, image_modes, scene_key, suite_scenes
+from harness.digests.grid import ImageMode, Variant, image_modes, scene_key, suite_scenes
 from harness.digests.library import approve_hint, default_file, load
-from harness.digests.run import render_mode, render_scene
+from harness.digests.run import disagreement, render_mode, render_scene
 from harness.errors import UsageError
 from tracer import load_scene, render
 
@@ -81,6 +81,17 @@ def test_one_changed_pixel_is_counted_exactly():
     assert change.arrays == ("image", "object")
     assert change.pixels() == "1 of 1200 pixels"
     assert compare(digest_render(base), digest_render(base)) is None
+
+
+def test_a_variant_that_changes_the_bytes_is_reported_with_its_pixels():
+    scene = _small_scene()
+    ref, v = Variant(2, "avx"), Variant(1, "avx")
+    a = render(scene, spp=9, threads=2)
+    b = render(scene, spp=9, threads=1, faults=["half-pixel-camera"])
+    d = disagreement(a, b, ref, v)
+    assert d is not None and "image" in d.arrays and 0 < d.pixels <= 1200
+    assert d.describe().startswith("1 thread, avx vs 2 threads, avx: image")
+    assert disagreement(a, render(scene, spp=9, threads=1), ref, v) is None
 
 
 def test_an_update_needs_a_reason_and_keeps_the_note(tmp_path):
