@@ -20,7 +20,7 @@ from pathlib import Path
 import tracer
 from harness.errors import UsageError
 
-from .check import check_lines, disagreement_lines, scan, select_scenes, update
+from .check import approve, check_lines, disagreement_lines, pending, scan, select_scenes
 from .library import default_file, grid_digest, load, note_lines
 
 
@@ -75,9 +75,10 @@ def _run(args: argparse.Namespace) -> int:
     if args.update:
         for line in disagreement_lines(s):
             print(line)
-        changes, written = update(s, path, args.full, args.reason, bool(args.scene))
+        changes, digests = pending(s, path, args.full, bool(args.scene))
         for line in note_lines(changes):
             print(line)
+        written = approve(changes, digests, path, args.full, args.reason)
         print(f"wrote {written} ({len(changes)} changed)" if written else "no digest changed")
         return 0
     lines = check_lines(s, load(path), args.full)

@@ -99,14 +99,11 @@ def check_lines(s: Scan, library: Library, full: bool) -> list[str]:
     return lines
 
 
-def update(
-    s: Scan, path: Path, full: bool, reason: str, partial: bool
-) -> tuple[list[EntryChange], Path | None]:
-    """Write `s` into the file at `path` (a partial run keeps the other scenes' entries).
+def pending(s: Scan, path: Path, full: bool, partial: bool) -> tuple[list[EntryChange], Digests]:
+    """What approving `s` would change in the file at `path`, and the digests it would hold.
 
-    Returns the changes and the path written (None when nothing changed). Raises
-    UsageError when variants disagree (a bug to fix first) or when something
-    changed and no reason is given.
+    A partial run (some scenes) keeps the other scenes' entries. Raises UsageError
+    when variants disagree: a bug to fix first, never something to approve.
     """
     if s.disagreements:
         raise UsageError("variants disagree (see above): fix the bug before approving digests")
@@ -115,14 +112,29 @@ def update(
         old = Library(long_side(full))  # another size: every entry is new
     new = dict(old.digests) if partial else {}
     new.update(s.digests)
-    changes = differences(old.digests, new)
+    return differences(old.digests, new), new
+
+
+def approve(
+    changes: list[EntryChange], digests: Digests, path: Path, full: bool, reason: str
+) -> Path | None:
+    """Write `digests` to `path` with the note of `changes` and `reason`.
+
+    None when nothing changed; UsageError when something did and no reason is given."""
     if not changes:
-        return changes, None
+        return None
     if not reason.strip():
-        raise UsageError(f"--reason: {len(changes)} digests changed; say why they may")
+        raise UsageError(f"--reason: {len(changes)} digests changed (above); say why they may")
     lines = note_lines(changes)
     if len(lines) > APPROVAL_LINES:
         lines = lines[:APPROVAL_LINES] + [f"and {len(lines) - APPROVAL_LINES} more"]
     approval = {"reason": reason, "changes": lines}
-    library = Library(long_side(full), new, approval, tracer.__version__)
-    return changes, save(library, path)
+    return save(Library(long_side(full), digests, approval, tracer.__version__), path)
+
+
+def update(
+    s: Scan, path: Path, full: bool, reason: str, partial: bool
+) -> tuple[list[EntryChange], Path | None]:
+    """`pending` then `approve`: the changes, and the path written (None: nothing changed)."""
+    changes, digests = pending(s, path, full, partial)
+    return changes, approve(changes, digests, path, full, reason)

@@ -132,7 +132,9 @@ class Change:
         if not self.arrays:
             return "no pixel changed"
         if self.rows * self.cols == 0:
-            return f"pixels not located (band fingerprints collided) of {total}"
+            return (
+                f"pixels not located (their row and column fingerprints match by chance) of {total}"
+            )
         bh, bw = band_width(self.height), band_width(self.width)
         lo = max(self.rows, self.cols)
         hi = min(self.rows * bh, self.height) * min(self.cols * bw, self.width)
