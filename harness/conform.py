@@ -23,7 +23,15 @@ from .errors import BadInputs
 from .feature_masks import feature_mask, has_own_mask
 from .gates import Limits, limits_for
 from .metrics import CLIP_WARNING_FRACTION, ComparisonMaps, Metrics, compare_images
-from .noise_gate import Bias, halves_replica, measure_bias, predicted_maps, tracer_replica
+from .noise_gate import (
+    Bias,
+    Excess,
+    halves_replica,
+    measure_bias,
+    measure_excess,
+    predicted_maps,
+    tracer_replica,
+)
 
 # Mitsuba's samples per pixel in the suite. Anti-aliased edges are the only
 # noisy pixels of a Whitted image; at 1024 spp the reference's edge noise is
@@ -58,6 +66,7 @@ class FeatureVerdict:
     # test (`harness.noise_gate`); None where no noise was estimated.
     predicted: Metrics | None = None
     bias: Bias | None = None
+    excess: Excess | None = None
 
 
 @dataclass(eq=False)
@@ -88,6 +97,7 @@ class SceneResult:
     error: str | None = None
     overall_predicted: Metrics | None = None  # as in FeatureVerdict, for the whole image
     overall_bias: Bias | None = None
+    overall_excess: Excess | None = None
 
     @property
     def failed_features(self) -> list[str]:
@@ -116,22 +126,35 @@ class Judge:
     predicted: ComparisonMaps  # what the noise alone gives (noise_gate.predicted_maps)
     limits: Limits
 
-    def judge(self, mask: np.ndarray | None) -> tuple[Metrics, Metrics, Bias, list[str]]:
-        """Figures, predicted figures, bias and failures inside `mask` (None: all pixels)."""
+    def judge(self, mask: np.ndarray | None) -> tuple[Metrics, Metrics, Bias, Excess, list[str]]:
+        """Figures, predicted figures, bias, Delta E excess and failures inside `mask`
+        (None: all pixels), by `harness.noise_gate`'s two tests."""
         metrics, predicted = self.maps.metrics(mask), self.predicted.metrics(mask)
+        if metrics.pixels == 0:
+            nan = float("nan")
+            return metrics, predicted, Bias(nan, nan, False), Excess(nan, nan, False), []
         noise = self.tracer.noise + self.reference.noise
+        # The background's radiance is a constant of the scene in both images; in
+        # a relative bias it would only dilute what the surfaces show.
+        seen = (self.tracer.kinds != 0) | (self.reference.kinds != 0)
         bias = measure_bias(
-            self.tracer.image, self.reference.image, noise, mask, self.limits.bias_max
+            self.tracer.image,
+            self.reference.image,
+            noise,
+            seen if mask is None else mask & seen,
+            self.limits.bias_max,
         )
-        failures = self.limits.failures(metrics, predicted)
-        if bias.failed:
-            failures.append(bias.describe())
-        return metrics, predicted, bias, failures
+        margin = self.limits.delta_e_mean_max
+        excess = measure_excess(self.maps.delta_e, self.predicted.delta_e, margin, mask)
+        failures = [bias.describe()] if bias.failed else []
+        if excess.failed:
+            failures.append(excess.describe(metrics.delta_e_mean, predicted.delta_e_mean, margin))
+        return metrics, predicted, bias, excess, failures
 
 
 def _judge_feature(feature: str, j: Judge) -> FeatureVerdict:
     mine, theirs = feature_mask(feature, j.tracer), feature_mask(feature, j.reference)
-    metrics, predicted, bias, failures = j.judge(mine | theirs)
+    metrics, predicted, bias, excess, failures = j.judge(mine | theirs)
     failures = [f"{feature}: {f}" for f in failures]
     if has_own_mask(feature):
         for who, mask in (("tracer", mine), ("reference", theirs)):
@@ -146,6 +169,7 @@ def _judge_feature(feature: str, j: Judge) -> FeatureVerdict:
         tuple(failures),
         predicted,
         bias,
+        excess,
     )
 
 
@@ -239,7 +263,7 @@ def conform_scene(
     maps = compare_images(mine.image, theirs.image, exposure)
     predicted = predicted_maps(mine.pair, theirs.pair, exposure)
     j = Judge(mine, theirs, maps, predicted, limits_for(scene.gate))
-    overall, overall_predicted, overall_bias, image_failures = j.judge(None)
+    overall, overall_predicted, overall_bias, overall_excess, image_failures = j.judge(None)
     failures = [f"image: {f}" for f in image_failures]
     verdicts = {f: _judge_feature(f, j) for f in scene.info.features}
     for v in verdicts.values():
@@ -265,6 +289,7 @@ def conform_scene(
         failures=tuple(failures),
         overall_predicted=overall_predicted,
         overall_bias=overall_bias,
+        overall_excess=overall_excess,
         warnings=tuple(_warnings(scene, maps)),
         tracer_seconds=result.seconds,
         reference_seconds=about["seconds"],

@@ -5,9 +5,14 @@
 draws a population of the scene generator's `small` profile (the seed is drawn
 when not given, and printed first, so the figures can be reproduced), runs the
 correct tracer through the conformance verdict at each spp and counts the
-verdicts that fail (each one a false alarm: the tracer is correct), then with
-`--faults` plants every fault on every scene it changes (`harness.fault_catch`)
-and counts the ones caught. Exit 1 on any false alarm or missed fault.
+scenes whose verdict fails. Each failing scene is then put to the float64
+oracle (`harness.threeway`, at the scene's size and `ORACLE_SPP`): where the
+oracle sides with the tracer, the reference diverges there (Mitsuba's own
+floor, such as its float32 ray offset far from the origin) and the failure is
+a true one, of the reference; every other failure is a false alarm. With
+`--faults` it also plants every fault on every scene it changes
+(`harness.fault_catch`) and counts the ones caught. Exit 1 on any false alarm
+or missed fault.
 """
 
 from __future__ import annotations
@@ -23,18 +28,41 @@ import tracer
 from .conform import conform_scene
 from .fault_catch import summary, trials
 from .scenegen import generate
+from .threeway import compare_three
+
+# The oracle's spp when it arbitrates a failed verdict: its noise must sit well
+# under the divergences it is asked about (Delta E 0.1 and more).
+ORACLE_SPP = 64
 
 
-def false_alarms(scenes: Sequence[tracer.Scene], spps: Sequence[int]) -> list[tuple[str, list]]:
-    """(scene, spp, failures) for every pair whose correct render fails, printed as found."""
-    alarms = []
+def _failed_spps(scene: tracer.Scene, spps: Sequence[int]) -> dict[int, list[str]]:
+    out = {}
+    for spp in spps:
+        result = conform_scene(scene, spp=spp)
+        if not result.passed:
+            out[spp] = list(result.failures)
+    return out
+
+
+def false_alarms(scenes: Sequence[tracer.Scene], spps: Sequence[int]) -> tuple[list, list]:
+    """(false alarms, reference divergences): failed verdicts, told apart by the oracle."""
+    alarms, divergences = [], []
     for scene in scenes:
-        for spp in spps:
-            result = conform_scene(scene, spp=spp)
-            if not result.passed:
-                alarms.append((f"{scene.path.name} at {spp} spp", list(result.failures)))
-                print(f"FALSE ALARM {alarms[-1][0]}: " + "; ".join(result.failures), flush=True)
-    return alarms
+        failed = _failed_spps(scene, spps)
+        if not failed:
+            continue
+        cam = scene.camera
+        three = compare_three(scene, cam.width, cam.height, ORACLE_SPP, mitsuba=True)
+        which = divergences if three.sides_with == "tracer" else alarms
+        which.append((scene.path.name, sorted(failed), three))
+        label = "REFERENCE DIVERGES" if which is divergences else "FALSE ALARM"
+        print(
+            f"{label} {scene.path.name} at {sorted(failed)} spp (oracle: T-O "
+            f"{three.tracer_oracle:.3f}, M-O {three.mitsuba_oracle:.3f}, noise "
+            f"{three.oracle_noise:.3f}): " + "; ".join(failed[min(failed)])[:400],
+            flush=True,
+        )
+    return alarms, divergences
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -49,9 +77,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     with tempfile.TemporaryDirectory(prefix="gate-power-") as folder:
         paths = generate(seed, args.count, "small", folder)
         scenes = [tracer.load_scene(p) for p in paths]
-        alarms = false_alarms(scenes, args.spp)
-        pairs = len(scenes) * len(args.spp)
-        print(f"false alarms: {len(alarms)} of {pairs} correct (scene, spp) verdicts")
+        alarms, divergences = false_alarms(scenes, args.spp)
+        print(
+            f"false alarms: {len(alarms)} of {len(scenes)} scenes at spp {args.spp}; "
+            f"{len(divergences)} more failed where the oracle sides with the tracer "
+            "(the reference diverges)"
+        )
         missed = 0
         if args.faults:
             results = trials(scenes, args.spp)

@@ -30,39 +30,24 @@ class Limits:
     def as_dict(self) -> dict:
         return asdict(self)
 
-    def failures(self, m: Metrics, predicted: Metrics | None = None) -> list[str]:
-        """What `m` breaks, one phrase each; empty when it passes.
+    def failures(self, m: Metrics) -> list[str]:
+        """What `m` breaks against the fixed limits, one phrase each; empty when it passes.
 
-        With `predicted` (the figures the two renderers' noise alone gives,
-        `harness.noise_gate`), each limit is a margin over that prediction:
-        SSIM may fall short of the predicted SSIM by ``1 - ssim_min``, Delta E
-        exceed the predicted mean and p99 by the two maxima. Without it, the
-        limits are absolute, as for two images of unknown noise (`tracer compare`).
+        These are the verdict of two images of unknown noise (`tracer compare`).
+        The conformance run knows both renderers' noise and judges by
+        `harness.noise_gate` instead, with `delta_e_mean_max` as its margin and
+        `bias_max` as its largest bias.
         """
         if m.pixels == 0 or math.isnan(m.delta_e_mean):
             return ["no pixels to compare"]
-        p = predicted if predicted is not None and predicted.pixels else _NOISELESS
-        ssim_min = p.ssim - (1.0 - self.ssim_min)
-        de_mean_max = p.delta_e_mean + self.delta_e_mean_max
-        de_p99_max = p.delta_e_p99 + self.delta_e_p99_max
-        said = (lambda v: "") if p is _NOISELESS else (lambda v: f" (noise predicts {v})")
         out = []
-        if not m.ssim >= ssim_min:
-            out.append(f"SSIM {m.ssim:.5f} < {ssim_min:.5f}" + said(f"{p.ssim:.5f}"))
-        if not m.delta_e_mean <= de_mean_max:
-            out.append(
-                f"Delta E mean {m.delta_e_mean:.4f} > {de_mean_max:.4f}"
-                + said(f"{p.delta_e_mean:.4f}")
-            )
-        if not m.delta_e_p99 <= de_p99_max:
-            out.append(
-                f"Delta E p99 {m.delta_e_p99:.3f} > {de_p99_max:.3f}" + said(f"{p.delta_e_p99:.3f}")
-            )
+        if not m.ssim >= self.ssim_min:
+            out.append(f"SSIM {m.ssim:.5f} < {self.ssim_min}")
+        if not m.delta_e_mean <= self.delta_e_mean_max:
+            out.append(f"Delta E mean {m.delta_e_mean:.4f} > {self.delta_e_mean_max}")
+        if not m.delta_e_p99 <= self.delta_e_p99_max:
+            out.append(f"Delta E p99 {m.delta_e_p99:.3f} > {self.delta_e_p99_max}")
         return out
-
-
-# The prediction of two noiseless images: the limits are then the margins alone.
-_NOISELESS = Metrics(pixels=1, ssim=1.0, delta_e_mean=0.0, delta_e_p99=0.0, delta_e_max=0.0)
 
 
 def limits_for(gate: SceneGate) -> Limits:

@@ -12,7 +12,9 @@ with the same per-pixel distribution as its own error.
 
 Two tests then judge a feature inside its mask:
 
-1. Bias. The mean relative bias ``sum(T - R) / sum(R)`` (all channels) fails
+1. Bias. The mean relative bias ``sum(T - R) / sum(R)`` (all channels, over
+   the mask's pixels where a surface is seen: the background is the same
+   constant in both images and would only dilute the surfaces' bias) fails
    when it exceeds `BIAS_REL_MAX` *and* is significant: its z-score, against
    the variance that the replicas estimate (the sum of their squares), passes
    the two-sided critical value of a family-wise level `FAMILY_WISE_ALPHA`
@@ -21,14 +23,21 @@ Two tests then judge a feature inside its mask:
    pixels' variances; a pixel's three channels come from the same samples, so
    its variance is that of its channels' sum. A 2% light shows as a 2% bias
    over every lit pixel: far more sensitive than any per-pixel test.
-2. What noise cannot explain. The *predicted* figures (`predicted_maps`) are
-   what the tracer's two renders and the reference's two halves show against
-   each other, scaled to the error of one render against the reference.
-   SSIM's shortfall, Delta E mean and Delta E p99 may each exceed their
-   prediction by the scene's margins (`harness.gates`: 0.001 of SSIM, 0.05
-   and 1.0 of Delta E by default), no more. At the suite's 256 spp the
-   prediction is near zero and the margins are the old fixed gates; at 16
-   spp they widen by what the noise adds.
+2. What noise cannot explain. The *predicted* Delta E (`predicted_maps`) is
+   what the tracer's two renders show against each other (with the
+   reference's replica added), which is never less on average than what one
+   render shows against the truth. The feature fails when its mean Delta E
+   exceeds the predicted mean by more than the scene's margin (0.05 by
+   default, `harness.gates`) and the excess is significant at the same
+   family-wise level (`measure_excess`: a small mask's mean moves with its
+   few pixels). At the suite's 256 spp the prediction is small and the
+   margin is close to the old fixed gate; at 16 spp it widens by what the
+   noise adds.
+
+SSIM and Delta E p99 stay the figures people read, shown with their
+predictions beside them; they are no verdict here, since neither has a
+standard error a verdict could trust on a small mask (SSIM's windows tie
+neighbouring pixels together; a p99 of 50 pixels is their largest).
 """
 
 from __future__ import annotations
@@ -51,13 +60,6 @@ FAMILY_WISE_ALPHA = 1e-4
 # up to a thousand scenes. Fixed, so a scene's verdict does not depend on which
 # other scenes ran beside it (shards and resumed sweeps give the same verdicts).
 FAMILY_SIZE = 10_000
-# The predicted Delta E (mean and p99) is read this much higher. With few
-# samples a pixel's estimate takes few discrete values, and the twin's error,
-# built from the difference of two such estimates, is more spread than one
-# estimate's own; Delta E grows slower than the difference, so the twin reads
-# low: observed / predicted reached 1.21 over the suite's masks at 16 spp
-# (mirror-sphere's shadow), 1.0-1.1 at 64 and 256 spp.
-DELTA_E_PREDICTION_SCALE = 1.25
 # Radiance per pixel and channel below which a mask counts as dark: a relative
 # bias is measured against at least this much, so a black mask cannot turn a
 # noise-level absolute difference into a huge relative one.
@@ -109,6 +111,47 @@ def measure_bias(
     return Bias(relative, z, abs(relative) > limit and abs(z) > sidak_z())
 
 
+@dataclass(frozen=True)
+class Excess:
+    """How far a mask's Delta E exceeds its noise prediction, and how surely."""
+
+    mean: float  # mean over the mask of observed minus predicted Delta E; NaN when empty
+    z: float  # (mean - margin) over its standard error
+    failed: bool
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+    def describe(self, observed: float, predicted: float, margin: float) -> str:
+        return (
+            f"Delta E mean {observed:.4f} exceeds the {predicted:.4f} noise predicts "
+            f"by more than {margin:g} (z {self.z:+.1f})"
+        )
+
+
+def measure_excess(
+    observed: np.ndarray, predicted: np.ndarray, margin: float, mask: np.ndarray | None = None
+) -> Excess:
+    """Test 2 of the module docstring on per-pixel Delta E maps.
+
+    Pixels are independent, so the mean of the per-pixel excess has a standard
+    error of its spread over sqrt(n): a small mask's mean moves by more than
+    the margin on noise alone (50 pixels of Delta E 0.5 at 16 spp move it by
+    about 0.1), and only an excess the noise cannot explain fails.
+    """
+    o = observed.ravel() if mask is None else observed[mask]
+    d = o - (predicted.ravel() if mask is None else predicted[mask])
+    if d.size == 0:
+        return Excess(float("nan"), float("nan"), False)
+    mean = float(d.mean())
+    se = float(d.std(ddof=1)) / math.sqrt(d.size) if d.size > 1 else 0.0
+    if se > 0.0:
+        z = (mean - margin) / se
+    else:
+        z = math.inf if mean > margin else -math.inf
+    return Excess(mean, z, z > sidak_z())
+
+
 def tracer_replica(first: np.ndarray, second: np.ndarray) -> np.ndarray:
     """The noise replica of `first` from a second render with an independent seed."""
     return (np.asarray(first, np.float64) - second) / math.sqrt(2.0)
@@ -124,27 +167,28 @@ def predicted_maps(
     halves: tuple[np.ndarray, np.ndarray],
     exposure: float = 1.0,
 ) -> ComparisonMaps:
-    """Per pixel, the comparison a correct tracer would show against the reference.
+    """Per pixel, at least the comparison a correct tracer would show against the reference.
 
     `tracer_pair` is the tracer's two renders (A judged, B), `halves` the
-    reference's (R1, R2). Delta E is measured between A and
-    ``A + (B - A) / sqrt(2) + (R1 - R2) / 2``, whose difference from A is
-    distributed as the two estimates' errors together; the tracer part is a
-    convex combination of two renders, so it never leaves the range the
-    samples can take (a shadow's edge stays >= 0), and Delta E's curvature is
-    met at the right scale (where samples are few it still reads low, hence
-    `DELTA_E_PREDICTION_SCALE`). SSIM depends on each image's own variance too,
-    which no pair built from these renders reproduces exactly, so its
-    shortfall is that of A against B (twice the tracer's variance: the
-    prediction errs towards more noise) plus a quarter of R1's against R2's
-    (four times the reference mean's variance).
+    reference's (R1, R2). Both figures compare A with ``B + (R1 - R2) / 2``,
+    whose difference from A is ``eA - eB`` plus a replica of the reference's
+    error. For a distance that is convex in the difference (a norm in Lab, as
+    Delta E is to first order) Jensen's inequality gives E d(eA - eB) >= E
+    d(eA): the gap between two independent renders is never smaller on
+    average than one render's gap to the truth, whatever the shape of the
+    noise. It is up to sqrt(2) larger for Gaussian noise, and equal where a
+    pixel's few samples make its estimate jump between two values (an edge at
+    16 spp), where a prediction scaled by 1/sqrt(2) reads low. So the
+    prediction errs towards noise: it never cries wolf on noise alone, and a
+    feature's error beyond it by the margins is an error. Both are real
+    renders, so clipping at 0 and 1 affects them as it affects the images.
+    SSIM's shortfall is that of the same pair.
     """
     a, b = (np.asarray(x, np.float64) for x in tracer_pair)
     r1, r2 = (np.asarray(x, np.float64) for x in halves)
-    twin = a + (b - a) / math.sqrt(2.0) + (r1 - r2) / 2.0
-    shortfall = (1.0 - ssim_map(a, b, exposure)) + (1.0 - ssim_map(r1, r2, exposure)) / 4.0
+    twin = b + (r1 - r2) / 2.0
     return ComparisonMaps(
-        ssim=1.0 - shortfall,
-        delta_e=DELTA_E_PREDICTION_SCALE * delta_e_map(a, twin, exposure),
+        ssim=ssim_map(a, twin, exposure),
+        delta_e=delta_e_map(a, twin, exposure),
         clipped_fraction=(clipped_fraction(a, exposure), clipped_fraction(twin, exposure)),
     )

@@ -106,6 +106,7 @@ def scene_record(s: SceneResult, scene_id: str) -> dict[str, Any]:
         "metrics": s.overall.as_dict(),
         "predicted": _optional(s.overall_predicted),
         "bias": _optional(s.overall_bias),
+        "excess": _optional(s.overall_excess),
         "feature_verdicts": {
             f: {
                 "passed": v.passed,
@@ -115,6 +116,7 @@ def scene_record(s: SceneResult, scene_id: str) -> dict[str, Any]:
                 **asdict(v.metrics),
                 "predicted": _optional(v.predicted),
                 "bias": _optional(v.bias),
+                "excess": _optional(v.excess),
             }
             for f, v in s.verdicts.items()
         },

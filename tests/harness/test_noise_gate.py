@@ -13,11 +13,11 @@ from harness.gates import Limits
 from harness.metrics import Metrics, compare_images
 from harness.noise_gate import (
     BIAS_REL_MAX,
-    DELTA_E_PREDICTION_SCALE,
     FAMILY_SIZE,
     FAMILY_WISE_ALPHA,
     halves_replica,
     measure_bias,
+    measure_excess,
     predicted_maps,
     sidak_z,
     tracer_replica,
@@ -121,26 +121,54 @@ def test_an_empty_mask_has_no_bias():
     assert math.isnan(bias.relative) and not bias.failed
 
 
-def test_predicted_figures_track_the_observed_ones_at_low_spp():
-    # The pairs predict the Delta E a correct tracer shows (within 10% before
-    # the named allowance for few discrete samples, which this Gaussian noise lacks).
+def test_prediction_is_never_below_the_noise_and_at_most_sqrt2_above():
+    # Gaussian noise: the pair of renders reads sqrt(2) of one render's gap.
     rng = np.random.default_rng(7)
-    a, ref, tracer_pair, halves = _estimates(rng, 0.006, 0.002, pairs=True)
+    a, ref, tracer_pair, halves = _estimates(rng, 0.006, 0.0005, pairs=True)
     observed = compare_images(a, ref).metrics()
     predicted = predicted_maps(tracer_pair, halves).metrics()
-    scale = DELTA_E_PREDICTION_SCALE
-    assert predicted.delta_e_mean / scale == pytest.approx(observed.delta_e_mean, rel=0.1)
-    # SSIM's prediction errs towards noise, by at most twice the shortfall
-    assert 1 - observed.ssim <= 1 - predicted.ssim <= 2 * (1 - observed.ssim)
     assert observed.delta_e_mean > 0.2  # far above the fixed 0.05 gate
-    assert Limits().failures(observed, predicted) == []
+    assert observed.delta_e_mean < predicted.delta_e_mean < 1.5 * observed.delta_e_mean
+    assert 1 - observed.ssim < 1 - predicted.ssim
+    maps = compare_images(a, ref), predicted_maps(tracer_pair, halves)
+    assert not measure_excess(maps[0].delta_e, maps[1].delta_e, 0.05).failed
     assert Limits().failures(observed) != []  # the fixed gate cries wolf
 
 
-def test_margins_apply_over_the_prediction():
-    predicted = Metrics(100, 0.99, 0.30, 2.0, 5.0)
+def test_prediction_holds_where_few_samples_make_pixels_jump():
+    # Two-valued noise (an edge seen by a few strata): a pixel reads the truth
+    # plus or minus one sample's share. Scaling the pair's gap by 1/sqrt(2)
+    # would read low here; the pair itself does not.
+    rng = np.random.default_rng(9)
+    truth = _truth()
+    step = 0.06
+
+    def render():
+        return truth + step * (rng.integers(0, 2, SHAPE[:2]) - 0.5)[..., None]
+
+    a, b = render(), render()
+    observed, predicted = compare_images(a, truth), predicted_maps((a, b), (truth, truth))
+    assert predicted.metrics().delta_e_mean >= 0.95 * observed.metrics().delta_e_mean
+    assert predicted.metrics().delta_e_mean / np.sqrt(2) < 0.8 * observed.metrics().delta_e_mean
+    assert not measure_excess(observed.delta_e, predicted.delta_e, 0.05).failed
+
+
+def test_an_excess_beyond_the_margin_fails_only_when_significant():
+    rng = np.random.default_rng(10)
+    predicted = rng.uniform(0.2, 0.6, 4000)
+    noisy = predicted + rng.normal(0, 0.5, 4000)
+    shifted = noisy + 0.2
+    assert not measure_excess(noisy, predicted, 0.05).failed
+    assert measure_excess(shifted, predicted, 0.05).failed
+    # the same shift over 40 pixels is within what their noise explains
+    assert not measure_excess(shifted[:40], predicted[:40], 0.05).failed
+    # without noise, any excess beyond the margin fails
+    assert measure_excess(predicted + 0.06, predicted, 0.05).failed
+    assert not measure_excess(predicted + 0.04, predicted, 0.05).failed
+
+
+def test_fixed_limits_judge_two_images_of_unknown_noise():
     limits = Limits()
-    assert limits.failures(Metrics(100, 0.9895, 0.34, 2.9, 9.0), predicted) == []
-    failures = limits.failures(Metrics(100, 0.985, 0.36, 3.1, 9.0), predicted)
-    assert [f.split()[0] + f.split()[1] for f in failures] == ["SSIM0.98500", "DeltaE", "DeltaE"]
-    assert all("noise predicts" in f for f in failures)
+    assert limits.failures(Metrics(100, 0.9995, 0.04, 0.9, 2.0)) == []
+    failures = limits.failures(Metrics(100, 0.998, 0.06, 1.1, 2.0))
+    assert [f.split()[0] for f in failures] == ["SSIM", "Delta", "Delta"]
