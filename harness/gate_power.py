@@ -47,9 +47,10 @@ def _failed_spps(scene: tracer.Scene, spps: Sequence[int]) -> dict[int, list[str
 def false_alarms(scenes: Sequence[tracer.Scene], spps: Sequence[int]) -> tuple[list, list]:
     """(false alarms, reference divergences): failed verdicts, told apart by the oracle."""
     alarms, divergences = [], []
-    for scene in scenes:
+    for i, scene in enumerate(scenes):
         failed = _failed_spps(scene, spps)
         if not failed:
+            print(f"pass {scene.path.name} ({i + 1} of {len(scenes)})", flush=True)
             continue
         cam = scene.camera
         three = compare_three(scene, cam.width, cam.height, ORACLE_SPP, mitsuba=True)
