@@ -43,7 +43,7 @@ neighbouring pixels together; a p99 of 50 pixels is their largest).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from statistics import NormalDist
 
 import numpy as np
@@ -80,9 +80,6 @@ class Bias:
     z: float  # the bias over its noise-predicted standard deviation
     failed: bool
 
-    def as_dict(self) -> dict:
-        return asdict(self)
-
     def describe(self) -> str:
         return f"bias {self.relative:+.2%} (z {self.z:+.1f})"
 
@@ -118,9 +115,6 @@ class Excess:
     mean: float  # mean over the mask of observed minus predicted Delta E; NaN when empty
     z: float  # (mean - margin) over its standard error
     failed: bool
-
-    def as_dict(self) -> dict:
-        return asdict(self)
 
     def describe(self, observed: float, predicted: float, margin: float) -> str:
         return (
