@@ -58,7 +58,7 @@ sanitize: setup
 	rm -rf $(SAN)/pkg && mkdir -p $(SAN)/pkg/tracer
 	cp tracer/*.py $(SAN)/pkg/tracer/ && cp $(SAN)/_core*.so $(SAN)/pkg/tracer/
 	test -x $(SAN)/venv/bin/python || $(PYTHON) -m venv $(SAN)/venv
-	$(SAN)/venv/bin/pip install -q numpy pillow OpenEXR plyfile pytest hypothesis
+	$(SAN)/venv/bin/pip install -q numpy pillow OpenEXR plyfile openimageio tifffile pytest hypothesis
 	cd $(SAN) && $(SAN_ENV) PYTHONPATH=pkg:$(CURDIR) TRACER_FUZZ_EXAMPLES=200 venv/bin/python \
 	  -m pytest $(CURDIR)/tests/tracer -q -p no:cacheprovider --import-mode=importlib
 

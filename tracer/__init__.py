@@ -10,7 +10,8 @@ Load a scene, render it, query rays:
 
 from .errors import OutputError, SceneError
 from .faults import FAULTS
-from .image_io import read_image, write_image
+from .image_io import write_image
+from .image_read import read_image
 from .intersect import Hits, bounce_query, intersect, shadow_query
 from .loader import FEATURES, load_scene, parse_scene
 from .numerics import NUMERICS

@@ -55,7 +55,7 @@ def compare_inputs(tmp_path: Path) -> dict[str, tuple[Path, str]]:
     (tmp_path / "bomb.png").write_bytes(png_declaring(12000, 12000))
     return {
         "missing": (tmp_path / "missing.exr", "cannot read: No such file or directory"),
-        "text": (tmp_path / "text.exr", "not an OpenEXR file (no EXR magic number)"),
+        "text": (tmp_path / "text.exr", "not an OpenEXR file (no OpenEXR magic number)"),
         "folder": (tmp_path / "folder.exr", "is a directory, expected a regular file"),
         "fifo": (special_file("fifo", tmp_path / "f.npy"), "is a FIFO"),
         "zero": (special_file("zero", tmp_path / "z.npy"), "is a character device"),

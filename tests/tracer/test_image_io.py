@@ -79,11 +79,17 @@ def test_a_special_file_as_image_is_refused(tmp_path, kind, suffix):
     ("name", "write", "words"),
     [
         ("a.png", lambda p: p.write_bytes(png_declaring(12000, 12000)), "12000 x 12000 pixels"),
-        ("b.png", lambda p: p.write_bytes(png_declaring(20000, 20000)), "more pixels than"),
+        ("b.png", lambda p: p.write_bytes(png_declaring(20000, 20000)), "20000 x 20000 pixels"),
         ("a.npy", lambda p: p.write_bytes(npy_declaring((10**5, 10**5, 3))), "100000 x 100000"),
         ("b.npy", lambda p: p.write_bytes(npy_declaring((4, 4, 3))), "holds 0 bytes of data"),
         ("c.npy", lambda p: p.write_bytes(npy_declaring((4, 4, 3), "|O")), "expected a float"),
-        ("a.exr", lambda p: exr_declaring(p, 20000, 20000), "20000 x 20000 pixels"),
+        ("a.exr", lambda p: exr_declaring(p, 16385, 1), "16385 x 1 pixels .data window"),
+        # OpenImageIO refuses a header declaring far more than its file could hold itself.
+        (
+            "b.exr",
+            lambda p: exr_declaring(p, 20000, 20000),
+            "20000 x 20000 pixels|malicious header",
+        ),
         ("t.exr", lambda p: p.write_text("not an image"), "not an OpenEXR file"),
         ("t.png", lambda p: p.write_text("not an image"), "not a PNG file"),
     ],
