@@ -61,10 +61,35 @@ def _add_validate(sub) -> None:
 
 
 def _add_compare(sub) -> None:
-    p = sub.add_parser("compare", help="metrics of two images against the default gates")
-    p.add_argument("a")
-    p.add_argument("b")
-    p.add_argument("--exposure", type=float, default=1.0)
+    p = sub.add_parser(
+        "compare",
+        help="SSIM, Delta E and FLIP of two images against gates",
+        description="Exit status: 0 every gate holds, 1 a gate failed, 2 bad input or usage."
+        " Gates: the built-in SSIM >= 0.999, Delta E mean <= 0.05 and p99 <= 1.0, each"
+        " replaced by a user's gate on the same figure and side. See docs/compare.md.",
+    )
+    p.add_argument("a", help="the image judged")
+    p.add_argument("b", help="the reference image")
+    p.add_argument("--exposure", type=float, default=1.0, help="both images scaled by this")
+    p.add_argument("--ssim-min", type=float, metavar="X", help="gate: SSIM >= X")
+    p.add_argument("--de-mean-max", type=float, metavar="X", help="gate: Delta E mean <= X")
+    p.add_argument("--de-p99-max", type=float, metavar="X", help="gate: Delta E p99 <= X")
+    p.add_argument("--flip-max", type=float, metavar="X", help="gate: mean FLIP <= X")
+    p.add_argument(
+        "--gate",
+        action="append",
+        default=[],
+        metavar="EXPR",
+        help="gate: FIGURE<=X or FIGURE>=X (figures: ssim, delta_e_mean, delta_e_p99,"
+        " delta_e_max, flip, flip_p99, abs_error_mean, abs_error_max); repeatable",
+    )
+    p.add_argument("--gates", metavar="FILE", help="gates from a TOML file's [gate] table")
+    p.add_argument("--no-default-gates", action="store_true", help="drop the built-in gates")
+    p.add_argument("--flip-hdr", action="store_true", help="HDR-FLIP (default LDR-FLIP)")
+    p.add_argument("--ppd", type=float, default=67.0, help="FLIP's pixels per degree (67)")
+    p.add_argument("--layer", help="the OpenEXR layer to read (diffuse for diffuse.R, ...)")
+    p.add_argument("--diff", metavar="DIR", help="write the error maps (PNG and EXR) here")
+    p.add_argument("--json", metavar="FILE", help="write the figures and the verdict here")
 
 
 def _add_conform(sub) -> None:
@@ -166,9 +191,22 @@ def _dispatch(args: argparse.Namespace) -> int:
 
         return EXIT_BAD_INPUT if validate(args.scenes, args.allow_outside) else EXIT_OK
     if args.command == "compare":
-        from .commands.compare import compare
+        from .commands.compare import compare, gates_of
 
-        return EXIT_OK if compare(args.a, args.b, args.exposure) else EXIT_GATE_FAILED
+        passed = compare(
+            args.a,
+            args.b,
+            args.exposure,
+            gates=gates_of(args),
+            gates_file=args.gates,
+            defaults=not args.no_default_gates,
+            flip_hdr=args.flip_hdr,
+            ppd=args.ppd,
+            layer=args.layer,
+            diff=args.diff,
+            json_path=args.json,
+        )
+        return EXIT_OK if passed else EXIT_GATE_FAILED
     if args.command == "conform":
         import tracer
 
