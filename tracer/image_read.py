@@ -154,7 +154,12 @@ def _native_stderr_silenced() -> Iterator[None]:
 @contextlib.contextmanager
 def _opened(path: Path, fmt: _Format):
     """An OpenImageIO ImageInput on `path` (header read, no pixels), closed on exit."""
-    import OpenImageIO as oiio
+    try:
+        import OpenImageIO as oiio
+    except ImportError:
+        raise ImageReadError(
+            f"{path}: reading {fmt.a} file needs OpenImageIO (pip install openimageio)"
+        ) from None
 
     config = oiio.ImageSpec()
     # Straight alpha as stored: OpenImageIO would otherwise premultiply PNG and TIFF.

@@ -156,10 +156,9 @@ def compare(
     check_ppd(ppd)
     in_force = _gates(list(gates), gates_file, defaults)
     decoded = (_read(a, layer), _read(b, layer))
-    if decoded[0].image.shape != decoded[1].image.shape:
-        raise UsageError(
-            f"{a} is {decoded[0].image.shape[:2]} but {b} is {decoded[1].image.shape[:2]}"
-        )
+    (ha, wa), (hb, wb) = (d.image.shape[:2] for d in decoded)
+    if (ha, wa) != (hb, wb):
+        raise UsageError(f"{a} is {wa} x {ha} pixels but {b} is {wb} x {hb}")
     diff_folder, json_folder = _claim_outputs([Path(a), Path(b)], diff, json_path)
     (image_a, bad_a), (image_b, bad_b) = (_nonfinite(d.image) for d in decoded)
     maps = compare_maps(image_a, image_b, exposure, flip_hdr, ppd)
