@@ -155,6 +155,14 @@ def test_a_tiff_orientation_is_applied(tmp_path):
     assert "orientation 6 applied" in d.notes
 
 
+def test_only_the_first_page_of_a_tiff_is_read_and_that_is_said(tmp_path):
+    path = tmp_path / "pages.tif"
+    tifffile.imwrite(path, np.zeros((2, 3, 3), np.uint8), photometric="rgb")
+    tifffile.imwrite(path, np.full((2, 3, 3), 255, np.uint8), photometric="rgb", append=True)
+    d = decode_image(path)
+    assert d.image.max() == 0 and "only its first part (subimage) is read" in d.notes
+
+
 def test_a_radiance_hdr_reads_within_its_rgbe_codes(tmp_path):
     rgb = np.random.default_rng(7).uniform(0, 50, (3, 5, 3)).astype(np.float32)
     (tmp_path / "a.hdr").write_bytes(hdr_bytes(rgb))
@@ -187,8 +195,12 @@ def _refused(tmp_path):
         "z.exr": (lambda p: write_exr(p, {"Z": ones}), "has no R, G, B or Y channels"),
         "yc.exr": (lambda p: write_exr(p, {"Y": ones, "RY": ones, "BY": ones}),
                    "luminance-chroma"),
+        # OpenImageIO refuses a header declaring far more than its file could hold itself.
         "big.pfm": (lambda p: p.write_bytes(b"PF\n20000 20000\n-1.0\n"),
-                    "20000 x 20000 pixels|malicious header|cannot"),
+                    "20000 x 20000 pixels|malicious header"),
+        "wide.pfm": (lambda p: p.write_bytes(b"PF\n16385 1\n-1.0\n"), "16385 x 1 pixels"),
+        "wide.tif": (lambda p: tifffile.imwrite(p, np.zeros((1, 16385, 3), np.uint8),
+                                                photometric="rgb"), "16385 x 1 pixels"),
         "wide.hdr": (lambda p: p.write_bytes(hdr_bytes(np.ones((1, 16385, 3)))),
                      "16385 x 1 pixels"),
         "text.tif": (lambda p: p.write_text("hello"), "not a TIFF file"),
@@ -197,8 +209,8 @@ def _refused(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "name", ["b.jpg", "exr.png", "cut.png", "z.exr", "yc.exr", "big.pfm", "wide.hdr", "text.tif",
-             "text.hdr"]
+    "name", ["b.jpg", "exr.png", "cut.png", "z.exr", "yc.exr", "big.pfm", "wide.pfm", "wide.hdr",
+             "wide.tif", "text.tif", "text.hdr"]
 )  # fmt: skip
 def test_unreadable_images_are_refused_in_one_line_naming_the_file(tmp_path, name):
     write, words = _refused(tmp_path)[name]
