@@ -61,6 +61,8 @@ def _add_validate(sub) -> None:
 
 
 def _add_compare(sub) -> None:
+    from .flip import DEFAULT_PPD
+
     p = sub.add_parser(
         "compare",
         help="SSIM, Delta E and FLIP of two images against gates",
@@ -86,7 +88,9 @@ def _add_compare(sub) -> None:
     p.add_argument("--gates", metavar="FILE", help="gates from a TOML file's [gate] table")
     p.add_argument("--no-default-gates", action="store_true", help="drop the built-in gates")
     p.add_argument("--flip-hdr", action="store_true", help="HDR-FLIP (default LDR-FLIP)")
-    p.add_argument("--ppd", type=float, default=67.0, help="FLIP's pixels per degree (67)")
+    p.add_argument(
+        "--ppd", type=float, default=DEFAULT_PPD, help=f"FLIP's pixels per degree ({DEFAULT_PPD:g})"
+    )
     p.add_argument("--layer", help="the OpenEXR layer to read (diffuse for diffuse.R, ...)")
     p.add_argument("--diff", metavar="DIR", help="write the error maps (PNG and EXR) here")
     p.add_argument("--json", metavar="FILE", help="write the figures and the verdict here")
