@@ -7,7 +7,8 @@ exception or stop, cancels what has not started, sends each worker SIGTERM,
 and kills those still alive after `WORKER_STOP_SECONDS`. A worker turns
 SIGTERM, SIGHUP and SIGINT into an exception while it runs a task (the render
 stops within a pixel, temporary files go) and then leaves with `os._exit`; idle,
-it leaves at once. A worker whose parent died (SIGKILL) leaves too.
+or at a second signal during that cleanup, it leaves at once. A worker whose
+parent died (SIGKILL) leaves too.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
-from .errors import Terminated
+from .errors import Terminated, stop
 
 # How long stopped workers may take to clean up before they are killed: a
 # render stops within a pixel, and a Mitsuba pass is abandoned, not waited for.
@@ -36,9 +37,7 @@ _busy = False
 def _on_signal(signum: int, _frame: object) -> None:
     if not _busy:
         os._exit(128 + signum)
-    if signum == signal.SIGINT:
-        raise KeyboardInterrupt
-    raise Terminated(signum)
+    stop(signum)  # raises; a second signal during the cleanup leaves at once
 
 
 def _watch_parent(parent_pid: int) -> None:
@@ -64,8 +63,8 @@ def run_in_worker(fn: Callable[[Any], Any], arg: Any) -> Any:
     _busy = True
     try:
         return fn(arg)
-    except (KeyboardInterrupt, Terminated) as stop:
-        status = stop.exit_status if isinstance(stop, Terminated) else 128 + signal.SIGINT
+    except (KeyboardInterrupt, Terminated) as stopped:
+        status = stopped.exit_status if isinstance(stopped, Terminated) else 128 + signal.SIGINT
         _remove_temporaries()
         sys.stdout.flush()
         sys.stderr.flush()

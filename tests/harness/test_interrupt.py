@@ -137,3 +137,50 @@ def test_termination_removes_the_temporary_file_being_written(tmp_path):
     )
     assert proc.returncode == 143, proc.stderr
     assert list(out.parent.iterdir()) == []
+
+
+# A Ctrl-C while exporting, then a second one during the cleanup that follows:
+# in the command's own stop handling ("cleanup": where it asks whether a Mitsuba
+# pass still runs) or in the interpreter's teardown after it ("teardown": an
+# atexit hook, as the process pool's thread joins are).
+_INTERRUPTED_TWICE = """
+import atexit, os, signal, sys, time, types
+import harness.commands.export as command
+from tracer.atomic import atomic_path
+
+def second_ctrl_c():
+    os.kill(os.getpid(), signal.SIGINT)
+    time.sleep(5)  # the cleanup goes on: the signal must end it at once, silently
+    return False
+
+if sys.argv[1] == "cleanup":
+    sys.modules["reference.render"] = types.SimpleNamespace(pass_in_flight=second_ctrl_c)
+else:
+    atexit.register(second_ctrl_c)
+
+def export(scene, output, spp):
+    with atomic_path(output) as tmp:
+        tmp.write_bytes(b"half")
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(30)
+
+command.export = export
+from harness.cli import main
+sys.exit(main(sys.argv[2:]))
+"""
+
+
+@pytest.mark.parametrize("where", ["cleanup", "teardown"])
+def test_a_second_ctrl_c_during_the_cleanup_prints_no_traceback(tmp_path, where):
+    out = tmp_path / "out" / "scene.xml"
+    out.parent.mkdir()
+    argv = [where, "export", str(SCENE), "-o", str(out)]
+    proc = subprocess.run(
+        [sys.executable, "-c", _INTERRUPTED_TWICE, *argv],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert proc.returncode == 130, proc.stderr
+    assert proc.stderr == "tracer: interrupted\n"
+    assert list(out.parent.iterdir()) == []
