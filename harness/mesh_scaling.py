@@ -23,13 +23,17 @@ import numpy as np
 
 import tracer
 from tracer import _core
-from tracer.atomic import check_writable, write_bytes_atomic
+from tracer.atomic import write_bytes_atomic
 from tracer.core_scene import build_core_scene
 from tracer.errors import OutputError
 
+from .errors import UsageError
 from .meshgen import ply_bytes
+from .output_file import claim_file
 
 SIZES = (1_000, 10_000, 100_000, 1_000_000)
+# The name the --json file carries in its folder's manifest.
+WRITER = "python -m harness.mesh_scaling --json"
 WIDTH, HEIGHT, SPP = 320, 240, 16
 SCENE = """[scene]
 title = "mesh scaling"
@@ -135,10 +139,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--no-mitsuba", action="store_true")
     parser.add_argument("--json")
     args = parser.parse_args(argv)
+    out = None
     if args.json:
         try:
-            check_writable(args.json, "--json")  # before the minutes of measuring
-        except OutputError as err:
+            out = claim_file(args.json, "--json", WRITER)  # before the minutes of measuring
+        except (OutputError, UsageError) as err:
             print(f"{parser.prog}: error: {err}", file=sys.stderr)
             return 2
     rows = []
@@ -156,9 +161,8 @@ def main(argv: list[str] | None = None) -> int:
     big = whole_process(args.max_triangles)
     print(f"whole process, {big['triangles']} triangles at {WIDTH}x{HEIGHT} {SPP} spp: "
           f"{big['process_seconds']:.1f} s, peak memory {big['peak_rss_mb']:.0f} MB")  # fmt: skip
-    if args.json:
-        data = json.dumps({"rows": rows, "process": big}, indent=1).encode()
-        write_bytes_atomic(args.json, data, "--json")
+    if out is not None:
+        out.write_bytes(json.dumps({"rows": rows, "process": big}, indent=1).encode())
     return 0
 
 

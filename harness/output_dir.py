@@ -12,15 +12,27 @@ A file is installed in three steps that each leave the folder claimable when
 interrupted: its data is written into a staging folder of the tool's naming,
 the manifest is rewritten to accept both its old and new contents, the file is
 renamed into place, and the manifest is rewritten with the new contents only.
+A file that is already there is replaced only when the manifest lists it with
+its present contents (`not_ours`); entries of files that are gone are dropped.
+
+Every read-change-save of a manifest holds an exclusive `flock` on the folder
+itself (`manifest_lock`), so two processes writing into one folder (a bench
+and a hard-case table, two renders) both stay listed. The lock is on the
+folder, not on a lock file: it adds no file, and nothing stale is left when a
+process dies holding it. Where the filesystem has no locks the update goes on
+unlocked: a lost entry then only makes the tool refuse, later, to replace a
+file it wrote (exit 2), never replace one it did not.
 """
 
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import json
 import os
 import stat
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 
 from tracer.atomic import (
@@ -40,11 +52,48 @@ from .errors import UsageError
 MANIFEST = ".tracer-manifest.json"
 SCHEMA = "tracer-manifest"
 SCHEMA_VERSION = 1
+# What the one line refusing an existing file tells the user to do.
+REMEDY = "remove it or choose another name"
 
 
 def _version(path: Path) -> list:
     """[size, sha256] of a file's bytes, as the manifest lists them."""
     return [path.stat().st_size, hashlib.sha256(path.read_bytes()).hexdigest()]
+
+
+@contextmanager
+def manifest_lock(folder: Path) -> Iterator[None]:
+    """Hold an exclusive flock on `folder` for the block (see the module docstring)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+    except OSError:
+        yield  # no folder to lock: the write that follows says why
+        return
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+        except OSError:
+            pass  # a filesystem without locks: an entry may be lost, never a file
+        yield
+    finally:
+        os.close(fd)  # releases the lock
+
+
+def not_ours(path: Path, listed: dict | None) -> str | None:
+    """Why the file at `path` may not be replaced, or None (absent, or listed as it is).
+
+    `listed` is its manifest entry (None: not listed). A link or a special file
+    is never the tool's: it writes regular files only.
+    """
+    try:
+        st = os.lstat(path)
+    except (FileNotFoundError, NotADirectoryError):
+        return None
+    if listed is None or not stat.S_ISREG(st.st_mode):
+        return f"exists and tracer did not write it (it is not in the {MANIFEST} beside it)"
+    if _version(path) not in listed["versions"]:
+        return "changed since tracer wrote it"
+    return None
 
 
 class OutputFolder:
@@ -82,8 +131,24 @@ class OutputFolder:
         return temporary_folder(self.path, "staging")
 
     def install(self, staged: Mapping[str, Path], writer: str) -> list[Path]:
-        """Rename staged files into place (in the mapping's order) and record them."""
-        self.files = _read_manifest(self.path, self.label)  # what others added meanwhile
+        """Rename staged files into place (in the mapping's order) and record them.
+
+        UsageError (nothing installed) when a target is there and not `not_ours`-free.
+        """
+        with manifest_lock(self.path):
+            self.files = read_manifest(self.path, self.label)  # what others added meanwhile
+            for rel in staged:
+                why = not_ours(self.path / rel, self.files.get(rel))
+                if why is not None:
+                    raise UsageError(f"{self.option} {quote(self.path / rel)}: {why}; {REMEDY}")
+            self.files = {
+                rel: e
+                for rel, e in self.files.items()
+                if rel in staged or os.path.lexists(self.path / rel)
+            }
+            return self._install(staged, writer)
+
+    def _install(self, staged: Mapping[str, Path], writer: str) -> list[Path]:
         versions = {rel: _version(src) for rel, src in staged.items()}
         for rel, version in versions.items():
             entry = self.files.get(rel, {"versions": []})
@@ -108,24 +173,25 @@ class OutputFolder:
     def remove_stale(self, writer: str, keep: Iterable[str]) -> list[str]:
         """Remove files `writer` wrote here before that are not in `keep`, if unchanged."""
         keep = set(keep)
-        self.files = _read_manifest(self.path, self.label)
-        removed = []
-        for rel, entry in sorted(self.files.items()):
-            if entry.get("writer") != writer or rel in keep:
-                continue
-            path = self.path / rel
-            if path.is_file() and not path.is_symlink():
-                if _version(path) not in entry["versions"]:
-                    continue  # changed by someone else since: not ours to remove
-                path.unlink()
-            del self.files[rel]
-            removed.append(rel)
-        if removed:
-            self._save()
+        with manifest_lock(self.path):
+            self.files = read_manifest(self.path, self.label)
+            removed = []
+            for rel, entry in sorted(self.files.items()):
+                if entry.get("writer") != writer or rel in keep:
+                    continue
+                path = self.path / rel
+                if path.is_file() and not path.is_symlink():
+                    if _version(path) not in entry["versions"]:
+                        continue  # changed by someone else since: not ours to remove
+                    path.unlink()
+                del self.files[rel]
+                removed.append(rel)
+            if removed:
+                self._save()
         return removed
 
 
-def _read_manifest(folder: Path, label: str) -> dict[str, dict]:
+def read_manifest(folder: Path, label: str) -> dict[str, dict]:
     path = folder / MANIFEST
     if not os.path.lexists(path):
         return {}
@@ -200,7 +266,7 @@ def claim_folder(path: str | Path, option: str) -> OutputFolder:
         raise UsageError(f"{label}: is a file, not a folder")
     if found is None:
         make_folder(path, option)
-    files = _read_manifest(path, label)
+    files = read_manifest(path, label)
     try:
         found = _foreign(path, files)
     except OSError as err:
@@ -213,40 +279,3 @@ def claim_folder(path: str | Path, option: str) -> OutputFolder:
         )
     check_writable(path / MANIFEST, option)
     return OutputFolder(path, option, files)
-
-
-def _is_tracer_folder(folder: Path) -> bool:
-    if not folder.exists():
-        return True
-    if not folder.is_dir():
-        return False
-    return os.path.lexists(folder / MANIFEST) or not any(folder.iterdir())
-
-
-def folder_of(path: str | Path, option: str) -> OutputFolder | None:
-    """The claimed folder a file output goes into, or None when the folder is another's.
-
-    A file output (``--json``) into a folder `claim_folder` accepts (absent,
-    empty, or holding only listed files) is recorded in its manifest, so a
-    report folder stays claimable; into any other folder it is a plain file:
-    the user named that file, and writing it changes nothing else there.
-    """
-    path = Path(path)
-    folder = None
-    if _is_tracer_folder(path.parent):
-        try:
-            folder = claim_folder(path.parent, option)
-        except UsageError:
-            folder = None
-    check_writable(path, option)
-    return folder
-
-
-def write_output_file(path: str | Path, data: bytes, writer: str, option: str) -> Path:
-    """Write one file output atomically, through its folder's manifest where `folder_of` says."""
-    path = Path(path)
-    folder = folder_of(path, option)
-    if folder is None:
-        return write_bytes_atomic(path, data, option)
-    folder.write_files({path.name: data}, writer)
-    return path

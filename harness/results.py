@@ -22,13 +22,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import tracer
-from tracer.atomic import write_bytes_atomic
 
 from .conform import SceneResult, SuiteResult
 from .scene_ids import scene_ids
 
 if TYPE_CHECKING:
-    from .output_dir import OutputFolder
+    from .output_file import OutputFile
 
 SCHEMA = "whitted-harness-results"
 SCHEMA_VERSION = 1
@@ -156,19 +155,11 @@ def conform_record(suite: SuiteResult) -> dict[str, Any]:
     )
 
 
-def write_json(
-    record: dict[str, Any],
-    path: str | Path,
-    folder: OutputFolder | None = None,
-    writer: str = "tracer --json",
-) -> Path:
-    """Write `record` atomically (temporary name, then rename), through `folder` if given.
+def json_bytes(record: dict[str, Any]) -> bytes:
+    """The bytes of a results file: `record` as JSON, NaN and infinity refused."""
+    return json.dumps(record, indent=1, allow_nan=False).encode()
 
-    `folder` is the claimed output folder `path` lies in (`harness.output_dir.folder_of`):
-    the file is then recorded in its manifest as `writer`'s.
-    """
-    data = json.dumps(record, indent=1, allow_nan=False).encode()
-    if folder is None:
-        return write_bytes_atomic(path, data, "--json")
-    folder.write_files({Path(path).name: data}, writer)
-    return Path(path)
+
+def write_json(record: dict[str, Any], out: OutputFile) -> Path:
+    """Write `record` to the checked output file `out` (atomically, recorded as the tool's)."""
+    return out.write_bytes(json_bytes(record))

@@ -111,31 +111,10 @@ def exported_integrator(scene: Scene) -> dict:
     return STOCK_PATH
 
 
-def export_xml(
-    scene: Scene, path: str | os.PathLike, spp: int | None = None, option: str | None = None
-) -> Path:
-    """Write `scene` as Mitsuba XML to `path`, meshes as PLY files beside it.
-
-    Parameters
-    ----------
-    scene
-        The validated scene model.
-    path
-        The XML file to write; PLY files are named `<stem>_<shape id>.ply`.
-    spp
-        Samples per pixel in the sampler; default `scene.render.spp`.
-    option
-        The command-line option that named `path`, for error messages.
-
-    Returns
-    -------
-    Path
-        The XML file written.
-
-    Examples
-    --------
-    >>> mi.load_file(str(export_xml(scene, "scene.xml")), optimize=False)  # doctest: +SKIP
-    """
+def export_files(
+    scene: Scene, path: str | os.PathLike, spp: int | None = None
+) -> dict[Path, bytes]:
+    """The files `export_xml` writes: each PLY file, then the XML at `path` last (it names them)."""
     choose_variant(mi.variant())
     path = Path(path)
     files: dict[Path, bytes] = {}  # every file, built before any is written
@@ -170,9 +149,38 @@ def export_xml(
             _property(root, key, value, top=True)
     ET.indent(root)
     files[path] = ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
+    return files
+
+
+def export_xml(
+    scene: Scene, path: str | os.PathLike, spp: int | None = None, option: str | None = None
+) -> Path:
+    """Write `scene` as Mitsuba XML to `path`, meshes as PLY files beside it.
+
+    Parameters
+    ----------
+    scene
+        The validated scene model.
+    path
+        The XML file to write; PLY files are named `<stem>_<shape id>.ply`.
+    spp
+        Samples per pixel in the sampler; default `scene.render.spp`.
+    option
+        The command-line option that named `path`, for error messages.
+
+    Returns
+    -------
+    Path
+        The XML file written.
+
+    Examples
+    --------
+    >>> mi.load_file(str(export_xml(scene, "scene.xml")), optimize=False)  # doctest: +SKIP
+    """
+    files = export_files(scene, path, spp)
     inputs = scene_inputs(scene)
     for target in files:
         check_output(target, inputs, option)
     for target, data in files.items():  # the XML last: it names the PLY files
         write_bytes_atomic(target, data, option)
-    return path
+    return Path(path)

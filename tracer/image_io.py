@@ -80,4 +80,12 @@ def write_image(image: np.ndarray, path: str | Path) -> None:
     """Write a linear float (H, W, 3) image atomically, by the path's suffix."""
     path = check_image_path(path)
     with atomic_path(path) as tmp:
-        _WRITERS[path.suffix.lower()](np.asarray(image, dtype=np.float32), tmp)
+        write_image_file(image, tmp, path.suffix)
+
+
+def write_image_file(image: np.ndarray, path: Path, suffix: str) -> None:
+    """Write the image to `path` in the format of `suffix`, in place (not atomically).
+
+    For a caller that writes a temporary file and renames it itself.
+    """
+    _WRITERS[suffix.lower()](np.asarray(image, dtype=np.float32), Path(path))

@@ -8,7 +8,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import tracer
-from tracer.outputs import refuse_inputs, scene_inputs
+from tracer.outputs import scene_inputs
 
 from ..bench import (
     BENCH_SCENES,
@@ -20,10 +20,15 @@ from ..bench import (
 )
 from ..cpu_steal import cpu_ticks, steal_fraction
 from ..errors import UsageError
-from ..output_dir import OutputFolder, claim_folder, folder_of
+from ..output_dir import OutputFolder, claim_folder
+from ..output_file import OutputFile, claim_file
 from ..plots import time_error_plot
-from ..results import SCHEMA, SCHEMA_VERSION, environment, finite_json, write_json
+from ..results import SCHEMA, SCHEMA_VERSION, environment, finite_json, json_bytes, write_json
 from ..spp_option import check_spp
+
+# The names bench's files carry in their folder's manifest.
+JSON_WRITER = "tracer bench --json"
+REPORT_WRITER = "tracer bench --report"
 
 
 def _print_scene(record: dict) -> None:
@@ -115,15 +120,12 @@ def bench_plots(record: dict) -> list[dict]:
 
 def _claim_outputs(
     paths: Sequence[Path], json_path: str | Path | None, report: str | Path | None
-) -> tuple[OutputFolder | None, OutputFolder | None]:
+) -> tuple[OutputFolder | None, OutputFile | None]:
     """The report folder claimed and the JSON output checked, both against the inputs."""
     inputs = [f for p in paths for f in scene_inputs(tracer.load_scene(p))]
     folder = claim_folder(report, "--report") if report else None
-    json_folder = None
-    if json_path:
-        refuse_inputs(json_path, inputs, "--json")
-        json_folder = folder_of(json_path, "--json")
-    return folder, json_folder
+    json_out = claim_file(json_path, "--json", JSON_WRITER, inputs) if json_path else None
+    return folder, json_out
 
 
 def run_bench(
@@ -139,7 +141,7 @@ def run_bench(
     for p in paths:
         if not p.is_file():
             raise UsageError(f"{p}: no such scene file")
-    folder, json_folder = _claim_outputs(paths, json_path, report)  # before any render
+    folder, json_out = _claim_outputs(paths, json_path, report)  # before any render
     start = time.perf_counter()
     ticks = cpu_ticks()
     records = []
@@ -179,10 +181,10 @@ def run_bench(
         },
     }
     record = finite_json(record)
-    if json_path:
-        write_json(record, json_path, json_folder)
+    if json_out is not None:
+        write_json(record, json_out)
     if folder is not None:
-        write_json(record, folder.path / "bench.json", folder, "tracer bench --report")
+        folder.write_files({"bench.json": json_bytes(record)}, REPORT_WRITER)
         print(
             f"bench results: {Path(report) / 'bench.json'}"
             " (tracer conform --report DIR --bench FILE shows them)"

@@ -27,11 +27,14 @@ from ..conform import (
     select_scenes,
 )
 from ..errors import BadInputs, UsageError
-from ..output_dir import OutputFolder, claim_folder, folder_of
+from ..output_dir import OutputFolder, claim_folder
+from ..output_file import OutputFile, claim_file
 from ..results import conform_record, write_json
 from ..workers import run_in_worker, start_worker, stop_workers
 
 DEFAULT_SCENES = Path(__file__).resolve().parents[2] / "scenes"
+# The name `--json` files carry in their folder's manifest.
+JSON_WRITER = "tracer conform --json"
 
 
 def _row(s: SceneResult) -> str:
@@ -126,17 +129,17 @@ def _run_parallel(tasks: list[Task], jobs: int, on_outcome: Callable) -> None:
 
 def _claim_outputs(
     scenes: Sequence[tracer.Scene], report: str | Path | None, json_path: str | Path | None
-) -> tuple[OutputFolder | None, OutputFolder | None]:
+) -> tuple[OutputFolder | None, OutputFile | None]:
     """The report folder claimed and the JSON output checked, both against the inputs."""
     inputs = [f for s in scenes for f in scene_inputs(s)]
     folder = claim_folder(report, "--report") if report is not None else None
-    json_folder = None
+    json_out = None
     if json_path:
         refuse_inputs(json_path, inputs, "--json")
         if folder is not None and Path(json_path).absolute().parent == folder.path.absolute():
             raise UsageError(f"--json {quote(json_path)}: the --report folder has its results.json")
-        json_folder = folder_of(json_path, "--json")
-    return folder, json_folder
+        json_out = claim_file(json_path, "--json", JSON_WRITER, inputs)
+    return folder, json_out
 
 
 def run_conform(
@@ -181,7 +184,7 @@ def run_conform(
         raise UsageError(str(err)) from None
     if not selected:
         raise UsageError("no scenes selected")
-    folder, json_folder = _claim_outputs(selected, report, json_path)  # before any render
+    folder, json_out = _claim_outputs(selected, report, json_path)  # before any render
     keep = report is not None
     tasks = [
         (s.path, tuple(faults), refresh, variant, keep, allow_outside, scene_timeout)
@@ -206,8 +209,8 @@ def run_conform(
     suite = SuiteResult(results, time.perf_counter() - start, tuple(faults))
     _print_summary(suite)
     record = conform_record(suite)
-    if json_path:
-        write_json(record, json_path, json_folder)
+    if json_out is not None:
+        write_json(record, json_out)
     if folder is not None:
         from ..report import write_report
 

@@ -6,16 +6,21 @@ from pathlib import Path
 
 import tracer
 from tracer.atomic import quote
-from tracer.outputs import refuse_inputs
+from tracer.outputs import refuse_inputs, scene_inputs
 
 from ..errors import UsageError
+from ..output_file import claim_file
 from ..spp_option import check_spp
+
+# The name exported files carry in their folder's manifest.
+WRITER = "tracer export -o"
 
 
 def export(scene_path: str | Path, output: str | Path, spp: int | None = None) -> Path:
     """Write the Mitsuba XML equivalent of `scene_path` (meshes as PLY files beside it).
 
-    No file is written when any of them would replace an input or cannot be written.
+    No file is written when any of them would replace an input or a file tracer
+    did not write (`harness.output_file`), or cannot be written.
     """
     if Path(output).suffix.lower() != ".xml":
         raise UsageError(f"{quote(output)}: expected a .xml output file")
@@ -23,8 +28,12 @@ def export(scene_path: str | Path, output: str | Path, spp: int | None = None) -
         check_spp(spp)
     refuse_inputs(output, [scene_path], "-o")
     scene = tracer.load_scene(scene_path)
-    from reference import export_xml
+    from reference.export_xml import export_files
 
-    path = export_xml(scene, output, spp=spp, option="-o")
-    print(f"wrote {path}")
-    return path
+    files = export_files(scene, output, spp=spp)
+    inputs = scene_inputs(scene)
+    outputs = {claim_file(path, "-o", WRITER, inputs): data for path, data in files.items()}
+    for out, data in outputs.items():  # the XML last: it names the PLY files
+        out.write_bytes(data)
+    print(f"wrote {output}")
+    return Path(output)

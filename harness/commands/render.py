@@ -8,13 +8,16 @@ from pathlib import Path
 import numpy as np
 
 import tracer
-from tracer.image_io import check_image_path
-from tracer.outputs import check_output, refuse_inputs, scene_inputs
+from tracer.image_io import check_image_path, write_image_file
+from tracer.outputs import refuse_inputs, scene_inputs
 
 from ..errors import UsageError
+from ..output_file import claim_file
 from ..progress import Progress
 
 RENDERERS = ("tracer", "mitsuba")
+# The name images carry in their folder's manifest.
+WRITER = "tracer render -o"
 
 
 def render_scene(
@@ -34,7 +37,8 @@ def render_scene(
     """Render `scene_path` into `output` (.png, .exr or .npy); returns the output path.
 
     Nothing is written unless the render completes (the file is renamed into place);
-    an output that is one of the run's inputs, or cannot be written, is refused first.
+    an output that is one of the run's inputs, a file tracer did not write
+    (`harness.output_file`), or cannot be written, is refused first.
     Past `timeout` seconds of rendering, `tracer.render.RenderTimeout` is raised.
     """
     if timeout is not None and not (math.isfinite(timeout) and timeout > 0):
@@ -49,7 +53,7 @@ def render_scene(
     scene = tracer.load_scene(scene_path, allow_outside=allow_outside)
     if numerics not in tracer.NUMERICS:
         raise UsageError(f"--numerics: expected one of {', '.join(tracer.NUMERICS)}")
-    check_output(out, scene_inputs(scene), "-o")  # before the render, not after it
+    target = claim_file(out, "-o", WRITER, scene_inputs(scene))  # before the render
     cam = scene.camera
     print(f"rendering {scene_path} ({cam.width}x{cam.height}, {renderer})", flush=True)
     if explain and renderer == "tracer":
@@ -79,7 +83,7 @@ def render_scene(
 
         ref = render_reference(scene, spp=spp, seed=seed, variant=variant, timeout=timeout)
         image, seconds = ref.image, ref.seconds
-    tracer.write_image(image, out)
+    target.write_with(lambda tmp: write_image_file(image, tmp, out.suffix))
     h, w = image.shape[:2]
     print(f"wrote {out} ({w}x{h}, {renderer}, {seconds:.3f} s)")
     return out

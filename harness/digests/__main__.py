@@ -21,7 +21,7 @@ import tracer
 from harness.errors import UsageError
 
 from .check import approve, check_lines, disagreement_lines, pending, scan, select_scenes
-from .library import default_file, grid_digest, load, note_lines
+from .library import check_library, default_file, grid_digest, load, note_lines
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -55,6 +55,7 @@ def _run(args: argparse.Namespace) -> int:
             raise UsageError(f"--plant-fault: unknown fault '{fault}'")
     paths = select_scenes(args.scene)
     path = args.file or default_file(args.full)
+    check_library(path)  # before the renders: --update replaces only a digest file
 
     def on_scene(key, results, seconds):
         if not args.quiet:

@@ -14,12 +14,14 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import tracer
-from tracer.atomic import write_bytes_atomic
+from tracer.atomic import quote, write_bytes_atomic
 
+from ..errors import UsageError
 from .digest import ARRAYS, DIGEST_HEX, Change, RenderDigest, compare
 from .grid import REPO, SPPS, THREADS, box_tests, image_modes
 
@@ -89,13 +91,44 @@ class Library:
         return "\n".join(lines)
 
 
+# The keys every digest file holds: --update replaces only a file that has them.
+LIBRARY_KEYS = ("format", "tracer_version", "long_side", "digests")
+
+
+def _read_library(path: Path) -> dict:
+    """The JSON of a digest file; UsageError (one line) when `path` is no such file.
+
+    The file is committed and moves between machines, so no manifest can vouch
+    for it: its own format marks it as the tool's to read and to rewrite.
+    """
+    not_ours = (
+        f"--file {quote(path)}: not a digest file of harness.digests (format {FORMAT} with"
+        f" {', '.join(LIBRARY_KEYS)}); remove it or choose another name"
+    )
+    try:
+        if not path.is_file() or path.is_symlink():
+            raise ValueError
+        data = json.loads(path.read_text(encoding="utf-8"))
+        if not isinstance(data, dict) or not all(k in data for k in LIBRARY_KEYS):
+            raise ValueError
+        if data["format"] != FORMAT or not isinstance(data["digests"], dict):
+            raise ValueError
+    except (OSError, ValueError):
+        raise UsageError(not_ours) from None
+    return data
+
+
+def check_library(path: Path) -> None:
+    """UsageError unless `path` is absent or a digest file (checked before an update)."""
+    if os.path.lexists(path):
+        _read_library(path)
+
+
 def load(path: Path) -> Library:
     """The digest file at `path`; an empty library where there is none yet."""
-    if not path.exists():
+    if not os.path.lexists(path):
         return Library(long_side=None)
-    data = json.loads(path.read_text())
-    if data.get("format") != FORMAT:
-        raise ValueError(f"{path}: format {data.get('format')!r}, expected {FORMAT}")
+    data = _read_library(path)
     digests = {
         scene: {m: RenderDigest.from_json(d) for m, d in modes.items()}
         for scene, modes in data["digests"].items()

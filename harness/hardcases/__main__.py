@@ -13,9 +13,9 @@ from collections.abc import Sequence
 from tracer.errors import OutputError
 
 from ..errors import UsageError
-from ..output_dir import folder_of
+from ..output_file import claim_file
 from .registry import run_all
-from .table import format_header, format_row, format_table, write_table
+from .table import TABLE_WRITER, format_header, format_row, format_table, write_table
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -23,9 +23,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--json", metavar="PATH", help="write the table as JSON here")
     parser.add_argument("--no-mitsuba", action="store_true", help="skip the Mitsuba column")
     args = parser.parse_args(argv)
+    out = None
     if args.json:
         try:
-            folder_of(args.json, "--json")  # checked before measuring
+            out = claim_file(args.json, "--json", TABLE_WRITER)  # checked before measuring
         except (UsageError, OutputError) as err:
             print(f"{parser.prog}: error: {err}", file=sys.stderr)
             return 2
@@ -37,8 +38,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         return 130
     print(format_table(run).splitlines()[-1])
-    if args.json:
-        print(f"wrote {write_table(run, args.json)}")
+    if out is not None:
+        try:
+            print(f"wrote {write_table(run, out)}")
+        except (UsageError, OutputError) as err:  # a file of others arrived meanwhile
+            print(f"{parser.prog}: error: {err}", file=sys.stderr)
+            return 2
     return 0 if all(r.tracer_passes for r in run.records) else 1
 
 

@@ -9,7 +9,7 @@ from typing import Any
 
 from ..json_input import read_json_input
 from ..json_shape import Bool, Const, Either, Int, ListOf, MapOf, Null, Num, Obj, Str, nullable
-from ..output_dir import write_output_file
+from ..output_file import OutputFile, claim_file
 from .record import COLUMNS, CaseRecord
 from .registry import Run
 
@@ -63,14 +63,17 @@ def table_record(run: Run) -> dict[str, Any]:
 TABLE_WRITER = "python -m harness.hardcases --json"
 
 
-def write_table(run: Run, path: str | Path) -> Path:
-    """Write the run's JSON to `path` atomically (whole or not at all).
+def write_table(run: Run, out: str | Path | OutputFile) -> Path:
+    """Write the run's JSON to `out` atomically (whole or not at all).
 
-    Into a report folder (absent, empty, or with a manifest) it is recorded in
-    the folder's manifest, so `tracer conform --report` accepts the folder after it.
+    `out` is a path or an output claimed before the run (`harness.output_file`):
+    it may replace only a file the tool wrote, and it is recorded in its
+    folder's manifest, so a report folder stays claimable after it.
     """
+    if not isinstance(out, OutputFile):
+        out = claim_file(out, "--json", TABLE_WRITER)
     text = json.dumps(table_record(run), indent=2, allow_nan=False) + "\n"
-    return write_output_file(path, text.encode(), TABLE_WRITER, "--json")
+    return out.write_bytes(text.encode())
 
 
 def read_table(path: str | Path) -> dict[str, Any]:

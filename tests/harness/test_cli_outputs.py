@@ -205,13 +205,16 @@ def test_a_full_disk_is_one_line_the_old_image_kept(tmp_path, monkeypatch, capsy
         path.write_bytes(b"half")
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
-    monkeypatch.setitem(tracer.image_io._WRITERS, ".npy", full)
     out = tmp_path / "out.npy"
-    out.write_bytes(b"old")
     scene, _ = _workspace(tmp_path)
+    assert main(["render", str(scene), "-o", str(out)]) == 0  # the old image, the tool's own
+    old = out.read_bytes()
+    capsys.readouterr()
+    monkeypatch.setitem(tracer.image_io._WRITERS, ".npy", full)
     assert main(["render", str(scene), "-o", str(out)]) == 2
     assert "out.npy: cannot write: No space left on device" in _one_line_error(capsys)
-    assert out.read_bytes() == b"old" and not list(tmp_path.glob(".*"))
+    assert out.read_bytes() == old
+    assert [p.name for p in tmp_path.glob(".*")] == [MANIFEST]
 
 
 def test_conform_json_is_checked_before_rendering(tmp_path, monkeypatch, capsys):

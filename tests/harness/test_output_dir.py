@@ -107,14 +107,17 @@ def test_files_another_command_added_meanwhile_stay_listed(tmp_path):
     claim_folder(tmp_path, "--report")
 
 
-def test_a_json_file_into_a_folder_of_others_is_a_plain_file(tmp_path):
-    from harness.output_dir import write_output_file
+def test_a_json_file_into_a_folder_of_others_replaces_only_its_own(tmp_path):
+    from harness.output_file import write_output_file
 
-    write_output_file(tmp_path / "r.json", b"1", "t", "--json")  # empty: recorded
+    write_output_file(tmp_path / "r.json", b"1", "t", "--json")  # recorded in the manifest
     (tmp_path / "a.png").write_bytes(b"theirs")  # then someone else's file arrives
     write_output_file(tmp_path / "r.json", b"2", "t", "--json")
     assert (tmp_path / "r.json").read_bytes() == b"2"
+    with pytest.raises(UsageError, match="a.png: exists and tracer did not write it"):
+        write_output_file(tmp_path / "a.png", b"3", "t", "--json")
     assert (tmp_path / "a.png").read_bytes() == b"theirs"
+    assert _listed(tmp_path) == {"r.json"}
 
 
 def test_a_manifest_naming_files_outside_its_folder_is_not_ours(tmp_path):

@@ -5,9 +5,9 @@ and folders of others, symlinks to the inputs and to a file outside, a hard
 link to the mesh; then it gives `render -o`, `conform --json` or
 `conform --report` a generated path: one of those, a path under a file, an
 overlong name, a name with a newline or an ANSI escape. Every file, link and
-folder that existed before must keep its bytes, target and mode, except the
-file the user named as `-o` / `--json` (replacing it is what they asked for);
-no temporary may be left; a refusal is one line on stderr (names quoted).
+folder that existed before must keep its bytes, target and mode, the file
+named as `-o` / `--json` included (none of them was written by tracer: it is
+refused); no temporary may be left; a refusal is one line on stderr (names quoted).
 conform's per-scene work is a synthetic result, so no Mitsuba render runs.
 """
 
@@ -18,7 +18,7 @@ import tempfile
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from harness.cli import main
@@ -117,6 +117,9 @@ def _run(args: list[str]) -> int:
     suppress_health_check=[HealthCheck.function_scoped_fixture],
 )
 @given(command=commands, output=outputs)
+@example(command="render", output="other.png")  # files of others named as the output
+@example(command="conform --json", output="foreign/keep.txt")
+@example(command="render", output="out_link.png")
 def test_hostile_outputs_change_nothing_of_others(no_mitsuba, capsys, command, output):
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
@@ -136,7 +139,6 @@ def test_hostile_outputs_change_nothing_of_others(no_mitsuba, capsys, command, o
         assert status in (0, 2)
         assert err.count("\n") == (status == 2), f"{args}: not one line: {err!r}"
         after = _snapshot(root)
-        named = {str(target)} if command != "conform --report" else set()
-        changed = {p for p, v in before.items() if after.get(p) != v} - named
+        changed = {p for p, v in before.items() if after.get(p) != v}
         assert not changed, f"{args}: changed {sorted(changed)}"
         assert not [p for p in after if ".tracer-tmp." in p], f"{args}: temporaries left"

@@ -153,4 +153,4 @@ def test_exported_files_follow_the_umask(tmp_path, variant):
     finally:
         os.umask(old)
     modes = {p.name: p.stat().st_mode & 0o777 for p in (tmp_path / "out").iterdir()}
-    assert modes == {"x.xml": 0o644, "x_obj000_mesh.ply": 0o644}
+    assert modes == {"x.xml": 0o644, "x_obj000_mesh.ply": 0o644, ".tracer-manifest.json": 0o644}
