@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 import tracer
+from tracer.atomic import quote
 from tracer.scene import Scene
 
 from .errors import UsageError
@@ -154,7 +155,7 @@ HEADER = (
 
 def format_row(r: ThreeWay) -> str:
     """One line of the table: Delta E means, the oracle's noise and time, the verdict."""
-    name = Path(r.scene).stem + (f" @{r.offset:g}" if r.offset else "")
+    name = quote(Path(r.scene).stem) + (f" @{r.offset:g}" if r.offset else "")
     return (
         f"{name:40s} {r.oracle_seconds:8.2f} {r.oracle_noise:7.4f} "
         f"{r.tracer_oracle:7.4f} {_figure(r.mitsuba_oracle):>7s} {_figure(r.tracer_mitsuba):>7s}"
@@ -215,7 +216,7 @@ def run(argv: Sequence[str] | None = None) -> int:
         if in_scope(scene):
             row = compare_three(scene, width, height, args.spp, args.mitsuba, args.offset)
             print(format_row(row), flush=True)
-    names = ", ".join(f"{s.path.stem} ({triangle_count(s)})" for s in skipped)
+    names = ", ".join(f"{quote(s.path.stem)} ({triangle_count(s)})" for s in skipped)
     print(
         f"{len(scenes) - len(skipped)} compared, {len(skipped)} skipped over "
         f"{MAX_TRIANGLES} triangles{': ' + names if names else ''}"

@@ -8,6 +8,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import tracer
+from tracer.atomic import quote
 from tracer.outputs import scene_inputs
 
 from ..bench import (
@@ -32,7 +33,7 @@ REPORT_WRITER = "tracer bench --report"
 
 
 def _print_scene(record: dict) -> None:
-    print(f"\n{record['path']} ({record['size'][0]}x{record['size'][1]})")
+    print(f"\n{quote(record['path'])} ({record['size'][0]}x{record['size'][1]})")
     print(f"  {'renderer':22s} {'spp':>5s} {'mean spp':>8s} {'time s':>8s} {'Msamp/s':>8s}"
           f" {'dE mean':>8s} {'dE p99':>7s} {'SSIM':>8s}")  # fmt: skip
     for r in record["runs"]:
@@ -186,7 +187,7 @@ def run_bench(
     if folder is not None:
         folder.write_files({"bench.json": json_bytes(record)}, REPORT_WRITER)
         print(
-            f"bench results: {Path(report) / 'bench.json'}"
+            f"bench results: {quote(Path(report) / 'bench.json')}"
             " (tracer conform --report DIR --bench FILE shows them)"
         )
     return record

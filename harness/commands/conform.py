@@ -38,7 +38,7 @@ JSON_WRITER = "tracer conform --json"
 
 
 def _row(s: SceneResult) -> str:
-    name = Path(s.path).stem
+    name = quote(Path(s.path).stem)
     if s.error is not None:
         return f"ERROR {name:28.28s} {s.error}"
     o = s.overall
@@ -56,7 +56,7 @@ def _print_summary(suite: SuiteResult) -> None:
         print(f"  {'pass' if v['passed'] else 'FAIL'}  {f:18s} ({len(v['scenes'])} scenes)")
     failed = [s for s in suite.scenes if not s.passed]
     for s in failed:
-        print(f"\n{s.path}:")
+        print(f"\n{quote(s.path)}:")
         for line in s.failures:
             print(f"  {line}")
     n, errors = len(suite.scenes), len(suite.errors)
@@ -215,5 +215,5 @@ def run_conform(
         from ..report import write_report
 
         index = write_report(suite, record, folder, failures_only, inputs)
-        print(f"report: {index}")
+        print(f"report: {quote(index)}")
     return suite

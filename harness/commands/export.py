@@ -35,5 +35,5 @@ def export(scene_path: str | Path, output: str | Path, spp: int | None = None) -
     outputs = {claim_file(path, "-o", WRITER, inputs): data for path, data in files.items()}
     for out, data in outputs.items():  # the XML last: it names the PLY files
         out.write_bytes(data)
-    print(f"wrote {output}")
+    print(f"wrote {quote(output)}")
     return Path(output)

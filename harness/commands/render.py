@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 import tracer
+from tracer.atomic import quote
 from tracer.image_io import check_image_path, write_image_file
 from tracer.outputs import refuse_inputs, scene_inputs
 
@@ -55,7 +56,7 @@ def render_scene(
         raise UsageError(f"--numerics: expected one of {', '.join(tracer.NUMERICS)}")
     target = claim_file(out, "-o", WRITER, scene_inputs(scene))  # before the render
     cam = scene.camera
-    print(f"rendering {scene_path} ({cam.width}x{cam.height}, {renderer})", flush=True)
+    print(f"rendering {quote(scene_path)} ({cam.width}x{cam.height}, {renderer})", flush=True)
     if explain and renderer == "tracer":
         for line in tracer.explain(tracer.make_plan(scene), adaptive, numerics, threads):
             print(f"  {line}")
@@ -85,7 +86,7 @@ def render_scene(
         image, seconds = ref.image, ref.seconds
     target.write_with(lambda tmp: write_image_file(image, tmp, out.suffix))
     h, w = image.shape[:2]
-    print(f"wrote {out} ({w}x{h}, {renderer}, {seconds:.3f} s)")
+    print(f"wrote {quote(out)} ({w}x{h}, {renderer}, {seconds:.3f} s)")
     return out
 
 

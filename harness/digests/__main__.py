@@ -19,6 +19,7 @@ from pathlib import Path
 
 import tracer
 from harness.errors import UsageError
+from tracer.atomic import quote
 
 from .check import approve, check_lines, disagreement_lines, pending, scan, select_scenes
 from .library import check_library, default_file, grid_digest, load, note_lines
@@ -80,7 +81,9 @@ def _run(args: argparse.Namespace) -> int:
         for line in note_lines(changes):
             print(line)
         written = approve(changes, digests, path, args.full, args.reason)
-        print(f"wrote {written} ({len(changes)} changed)" if written else "no digest changed")
+        print(
+            f"wrote {quote(written)} ({len(changes)} changed)" if written else "no digest changed"
+        )
         return 0
     lines = check_lines(s, load(path), args.full)
     for line in lines:

@@ -10,6 +10,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 
+from tracer.atomic import quote
 from tracer.errors import OutputError
 
 from ..errors import UsageError
@@ -40,7 +41,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     print(format_table(run).splitlines()[-1])
     if out is not None:
         try:
-            print(f"wrote {write_table(run, out)}")
+            print(f"wrote {quote(write_table(run, out))}")
         except (UsageError, OutputError) as err:  # a file of others arrived meanwhile
             print(f"{parser.prog}: error: {err}", file=sys.stderr)
             return 2
