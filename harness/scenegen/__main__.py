@@ -14,8 +14,10 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from harness.errors import UsageError
+from tracer.atomic import quote
+from tracer.errors import OutputError
 
-from .folder import check_folder
+from .folder import MANIFEST, claim
 from .population import draw_seed, generate
 from .profiles import PROFILES
 from .scene import GeneratedScene
@@ -48,7 +50,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise UsageError(f"--count: expected at least 1, got {args.count}")
         if args.index and min(args.index) < 0:
             raise UsageError(f"--index: expected an integer >= 0, got {min(args.index)}")
-        check_folder(Path(args.out))
+        claim(Path(args.out))  # before the seed is drawn and any scene generated
         seed = draw_seed() if args.seed is None else args.seed
         print(f"seed {seed} (profile {args.profile})", flush=True)
 
@@ -62,11 +64,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         paths = generate(seed, args.count, args.profile, args.out, args.index, show)
         seconds = time.perf_counter() - start
         print(
-            f"wrote {len(paths)} scenes to {args.out} in {seconds:.1f} s "
-            f"({seconds / len(paths):.3f} s a scene); manifest {args.out}/scenes.json"
+            f"wrote {len(paths)} scenes to {quote(args.out)} in {seconds:.1f} s "
+            f"({seconds / len(paths):.3f} s a scene); manifest {quote(Path(args.out) / MANIFEST)}"
         )
         return EXIT_OK
-    except UsageError as err:
+    except (UsageError, OutputError) as err:
         print(f"python -m harness.scenegen: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:

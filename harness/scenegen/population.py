@@ -6,9 +6,10 @@ import secrets
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-from tracer.atomic import write_bytes_atomic
+from tracer.atomic import quote
+from tracer.errors import OutputError
 
-from .folder import MANIFEST, claim_folder, remove_stale, write_manifest
+from .folder import MANIFEST, WRITER, claim, manifest_bytes
 from .profiles import PROFILES
 from .scene import GeneratedScene, generate_scene
 
@@ -23,11 +24,19 @@ def draw_seed() -> int:
     return secrets.randbits(SEED_BITS)
 
 
-def write_scene(out: Path, scene: GeneratedScene) -> list[Path]:
-    """Write a scene's meshes, then its TOML (so the scene never names a missing file)."""
-    paths = [write_bytes_atomic(out / name, data) for name, data in scene.meshes.items()]
-    paths.append(write_bytes_atomic(out / f"{scene.name}.toml", scene.toml.encode()))
-    return paths
+def stage_scene(staging: Path, scene: GeneratedScene) -> dict[str, Path]:
+    """Write a scene's meshes, then its TOML, into `staging`; name -> staged path."""
+    files = {**scene.meshes, f"{scene.name}.toml": scene.toml.encode()}
+    staged = {}
+    for name, data in files.items():
+        staged[name] = staging / name
+        try:
+            staged[name].write_bytes(data)
+        except OSError as err:
+            raise OutputError(
+                f"--out {quote(staging.parent)}: cannot write: {err.strerror}"
+            ) from None
+    return staged
 
 
 def generate(
@@ -42,8 +51,9 @@ def generate(
 
     Returns the scene files' paths. `out/scenes.json` lists seed, profile, count
     and per scene its file, features, primitive counts, triangles, lights,
-    max_depth, size and spp. Raises `harness.errors.UsageError` when `out` is a
-    non-empty folder this generator did not write.
+    max_depth, size and spp. Raises `harness.errors.UsageError` when `out` holds
+    files no tracer command wrote (`harness.output_dir`); the files this
+    generator wrote there before and did not write again are removed.
 
     Examples
     --------
@@ -53,19 +63,20 @@ def generate(
     """
     if profile not in PROFILES:
         raise ValueError(f"unknown profile {profile!r}; expected one of {', '.join(PROFILES)}")
-    out = Path(out)
-    old = claim_folder(out)
+    folder = claim(Path(out))
     chosen = list(range(count) if indices is None else indices)
     head = {"seed": seed, "seed_text": str(seed), "profile": profile, "count": count}
-    write_manifest(out, {**head, "complete": False, "scenes": []})
-    records, written = [], []
-    for index in chosen:
-        scene = generate_scene(seed, index, profile)
-        paths = write_scene(out, scene)
-        written += paths
-        records.append(scene.record)
-        if on_scene:
-            on_scene(scene)
-    write_manifest(out, {**head, "complete": True, "scenes": records})
-    remove_stale(out, old, {p.name for p in written} | {MANIFEST})
-    return [p for p in written if p.suffix == ".toml"]
+    records, staged = [], {}
+    with folder.staging() as staging:
+        for index in chosen:
+            scene = generate_scene(seed, index, profile)
+            staged.update(stage_scene(staging, scene))
+            records.append(scene.record)
+            if on_scene:
+                on_scene(scene)
+        index_file = staging / MANIFEST
+        index_file.write_bytes(manifest_bytes({**head, "complete": True, "scenes": records}))
+        staged[MANIFEST] = index_file  # last: it names the others
+        folder.install(staged, WRITER)
+    folder.remove_stale(WRITER, staged)
+    return [folder.path / name for name in staged if name.endswith(".toml")]

@@ -187,3 +187,15 @@ def test_index_writes_that_scene_alone(tmp_path, capsys):
     toml = (tmp_path / "scene-0003.toml").read_text()
     assert toml == generate_scene(77, 3, "small").toml
     assert sorted(p.name for p in tmp_path.glob("*.toml")) == ["scene-0003.toml"]
+
+
+@pytest.mark.parametrize("edit", ["edited-scene", "their-file-named-like-a-scene"])
+def test_never_rewrites_a_scene_file_it_did_not_write(tmp_path, capsys, edit):
+    assert main(["--seed", "5", "--count", "1", "--out", str(tmp_path), "--quiet"]) == 0
+    theirs = tmp_path / ("scene-0000.toml" if edit == "edited-scene" else "scene-0001.toml")
+    theirs.write_text("# mine\n")
+    capsys.readouterr()
+    assert main(["--seed", "5", "--count", "2", "--out", str(tmp_path), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"holds {theirs.name} (" in err, err
+    assert theirs.read_text() == "# mine\n"
