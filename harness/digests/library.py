@@ -102,8 +102,8 @@ def _read_library(path: Path) -> dict:
     for it: its own format marks it as the tool's to read and to rewrite.
     """
     not_ours = (
-        f"--file {quote(path)}: not a digest file of harness.digests (format {FORMAT} with"
-        f" {', '.join(LIBRARY_KEYS)}); remove it or choose another name"
+        f"--file {quote(path)}: not a digest file of harness.digests (a JSON object with"
+        f" {', '.join(LIBRARY_KEYS)}, format {FORMAT}); remove it or choose another name"
     )
     try:
         if not path.is_file() or path.is_symlink():
