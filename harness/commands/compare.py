@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tracer.atomic import quote
 from tracer.image_read import DecodedImage, decode_image
 from tracer.outputs import refuse_inputs
 
@@ -31,7 +32,8 @@ from ..compare_gates import (
 from ..diff_images import diff_files
 from ..errors import UsageError
 from ..flip import DEFAULT_PPD, check_ppd
-from ..output_dir import OutputFolder, claim_folder, folder_of
+from ..output_dir import OutputFolder, claim_folder
+from ..output_file import OutputFile, claim_file
 from ..results import write_json
 
 SCHEMA, SCHEMA_VERSION = "tracer-compare", 1
@@ -67,18 +69,15 @@ def _nonfinite(image: np.ndarray) -> tuple[np.ndarray, int]:
 
 def _claim_outputs(
     inputs: list[Path], diff: str | Path | None, json_path: str | Path | None
-) -> tuple[OutputFolder | None, OutputFolder | None]:
+) -> tuple[OutputFolder | None, OutputFile | None]:
     """Both outputs checked before the work: none is an input, each can be written."""
     diff_folder = None
     if diff is not None:
         for name in ("delta_e.png", "ssim.png", "flip.png", "abs_error.png", "maps.exr"):
             refuse_inputs(Path(diff) / name, inputs, "--diff")
         diff_folder = claim_folder(diff, "--diff")
-    json_folder = None
-    if json_path is not None:
-        refuse_inputs(json_path, inputs, "--json")
-        json_folder = folder_of(json_path, "--json")
-    return diff_folder, json_folder
+    json_out = None if json_path is None else claim_file(json_path, "--json", WRITER, inputs)
+    return diff_folder, json_out
 
 
 def _gates(gates: list[Gate], gates_file: str | Path | None, defaults: bool) -> list[Gate]:
@@ -126,14 +125,13 @@ def _record(images, exposure, flip, figures, gates, nonfinite, failures) -> dict
     }  # fmt: skip
 
 
-def _write(maps: CompareMaps, diff_folder, json_path, json_folder, record) -> None:
+def _write(maps: CompareMaps, diff_folder, json_out, record) -> None:
     if diff_folder is not None:
         files = diff_files(maps)
         diff_folder.write_files(files, WRITER)
-        print(f"difference images: {diff_folder.path} ({', '.join(files)})")
-    if json_path is not None:
-        write_json(record, json_path, json_folder, WRITER)
-        print(f"figures and verdict: {json_path}")
+        print(f"difference images: {quote(diff_folder.path)} ({', '.join(files)})")
+    if json_out is not None:
+        print(f"figures and verdict: {quote(write_json(record, json_out))}")
 
 
 def compare(
@@ -159,7 +157,7 @@ def compare(
     (ha, wa), (hb, wb) = (d.image.shape[:2] for d in decoded)
     if (ha, wa) != (hb, wb):
         raise UsageError(f"{a} is {wa} x {ha} pixels but {b} is {wb} x {hb}")
-    diff_folder, json_folder = _claim_outputs([Path(a), Path(b)], diff, json_path)
+    diff_folder, json_out = _claim_outputs([Path(a), Path(b)], diff, json_path)
     (image_a, bad_a), (image_b, bad_b) = (_nonfinite(d.image) for d in decoded)
     maps = compare_maps(image_a, image_b, exposure, flip_hdr, ppd)
     figures = maps.figures()
@@ -169,5 +167,5 @@ def compare(
     images = ((a, decoded[0]), (b, decoded[1]))
     _print(images, figures, in_force, f"{flip['mode']}-FLIP, {ppd:g} ppd", failures)
     record = _record(images, exposure, flip, figures, in_force, nonfinite, failures)
-    _write(maps, diff_folder, json_path, json_folder, record)
+    _write(maps, diff_folder, json_out, record)
     return not failures

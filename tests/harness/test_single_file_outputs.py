@@ -176,3 +176,20 @@ def test_two_processes_writing_into_one_folder_both_stay_listed(tmp_path):
     assert [p.exitcode for p in procs] == [0, 0]
     listed = set(json.loads((tmp_path / MANIFEST).read_text())["files"])
     assert listed == {f"{t}{i}.json" for t in "ab" for i in range(WRITES_PER_PROCESS)}
+
+
+def test_compare_json_onto_a_file_of_others_is_refused_before_the_work(tmp_path, capsys):
+    import numpy as np
+
+    images = [tmp_path / "a.npy", tmp_path / "b.npy"]
+    for path in images:
+        np.save(path, np.full((8, 8, 3), 0.5, np.float32))
+    theirs = tmp_path / "c.json"
+    theirs.write_bytes(THEIRS)
+    assert main(["compare", *map(str, images), "--json", str(theirs)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.endswith(f": --json {theirs}: {NOT_OURS}\n"), err
+    assert theirs.read_bytes() == THEIRS
+    theirs.unlink()
+    assert main(["compare", *map(str, images), "--json", str(theirs)]) == 0
+    assert main(["compare", *map(str, images), "--json", str(theirs)]) == 0  # its own file
