@@ -68,3 +68,31 @@ if(tracer_ipo AND NOT TRACER_SANITIZE)
   set_property(TARGET tracer_core _core PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
 endif()
 install(TARGETS _core LIBRARY DESTINATION tracer)
+
+# Package data of the wheel (harness/suite.py, harness/build_info.py). The suite,
+# scenes/ with its meshes and bench scenes, installed from the checkout's one copy,
+# so an installed `tracer conform` and `tracer bench` need no repository.
+install(DIRECTORY scenes/ DESTINATION harness/suite)
+# The version and commit the wheel is built from, recorded now: an installed package
+# never asks git where it lies. The commit only when the source folder is a git
+# checkout's top level itself (an sdist unpacked inside another repository is not).
+set(tracer_commit "null")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(
+    COMMAND "${GIT_EXECUTABLE}" -C "${CMAKE_SOURCE_DIR}" rev-parse --show-toplevel
+    OUTPUT_VARIABLE tracer_git_top OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  get_filename_component(tracer_git_top "${tracer_git_top}" REALPATH)
+  get_filename_component(tracer_source "${CMAKE_SOURCE_DIR}" REALPATH)
+  if(tracer_git_top STREQUAL tracer_source)
+    execute_process(
+      COMMAND "${GIT_EXECUTABLE}" -C "${CMAKE_SOURCE_DIR}" rev-parse --short HEAD
+      OUTPUT_VARIABLE tracer_git_head OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(tracer_git_head)
+      set(tracer_commit "\"${tracer_git_head}\"")
+    endif()
+  endif()
+endif()
+file(WRITE "${CMAKE_BINARY_DIR}/_build.json"
+  "{\"version\": \"${SKBUILD_PROJECT_VERSION}\", \"commit\": ${tracer_commit}}\n")
+install(FILES "${CMAKE_BINARY_DIR}/_build.json" DESTINATION harness)

@@ -29,8 +29,8 @@ import tracer
 from tracer.plan import SPECIALISATIONS
 
 from .metrics import compare_images
+from .suite import suite_dir
 
-BENCH_SCENES = Path(__file__).resolve().parents[1] / "scenes" / "bench"
 # The converged reference: Mitsuba's stratified sampler at this spp (DESIGN: 4096 or more).
 REFERENCE_SPP = 4096
 SPPS = (1, 4, 16, 64, 256)
@@ -57,8 +57,8 @@ MAX_ROUNDS = 9
 TARGET_ERRORS = (0.005, 0.05)
 # spp of the whole-process, thread-scaling and dispatch runs.
 PROCESS_SPP = 16
-# Scenes on which a specialisation applies (`tracer.plan`), each timed with every
-# specialisation on and with all but that one: the lone objects that need no
+# Suite scenes (`harness.suite`) on which a specialisation applies (`tracer.plan`),
+# each timed with every specialisation on and with all but that one: the lone objects that need no
 # shadow rays, a convex mesh whose own shadow rays skip its BVH, and direction
 # grids on the bench scene without reflection (camera and shadow rays, the only
 # rays they serve, are all its rays).
@@ -283,7 +283,7 @@ def specialisation_runs(spp: int = SPECIALISATION_SPP) -> list[dict]:
     image stayed the same bytes (it must)."""
     rows = []
     for name, (file, specialisation) in SPECIALISATION_SCENES.items():
-        scene = tracer.load_scene(BENCH_SCENES.parent / file)
+        scene = tracer.load_scene(suite_dir() / file)  # the packaged suite's, not a checkout's
         others = frozenset(SPECIALISATIONS) - {specialisation}
         runs = interleaved(
             {

@@ -106,11 +106,23 @@ def _add_conform(sub) -> None:
         " error or timeout) > 1 (a gate failed) > 0; 2 when a scene is refused (all are checked"
         " before any renders).",
     )
-    p.add_argument("scenes", nargs="*", help="scene files or folders (default: scenes/)")
+    p.add_argument(
+        "scenes", nargs="*", help="scene files or folders (default: the suite the package ships)"
+    )
+    p.add_argument("--suite", metavar="DIR", help="a folder of one's own scenes as the suite")
     p.add_argument("--feature", help="only the scenes that declare this feature")
     p.add_argument("-j", "--jobs", type=int, default=1, help="scenes rendered at once")
     p.add_argument("--report", help="write the HTML report and results.json into this folder")
     p.add_argument("--json", help="write the results JSON to this file")
+    p.add_argument(
+        "--junit", metavar="FILE", help="write JUnit XML: a testcase per scene and per feature"
+    )
+    p.add_argument(
+        "--github",
+        action="store_true",
+        help="GitHub Actions: an ::error annotation per failed scene, and a step summary"
+        " appended to $GITHUB_STEP_SUMMARY when it is set",
+    )
     p.add_argument("--failures-only", action="store_true", help="report only failing scenes")
     p.add_argument("--bench", metavar="FILE", help="show this tracer bench --json file")
     p.add_argument("--hard-cases", metavar="FILE", help="show this harness.hardcases --json table")
@@ -234,6 +246,9 @@ def _dispatch(args: argparse.Namespace) -> int:
             debug=args.debug,
             bench=args.bench,
             hard_cases=args.hard_cases,
+            suite=args.suite,
+            junit=args.junit,
+            github=args.github,
         )
         return _suite_status(suite)
     if args.command == "bench":

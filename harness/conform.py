@@ -146,7 +146,7 @@ class Judge:
         )
         margin = self.limits.delta_e_mean_max
         excess = measure_excess(self.maps.delta_e, self.predicted.delta_e, margin, mask)
-        failures = [bias.describe()] if bias.failed else []
+        failures = [bias.describe(self.limits.bias_max)] if bias.failed else []
         if excess.failed:
             failures.append(excess.describe(metrics.delta_e_mean, predicted.delta_e_mean, margin))
         return metrics, predicted, bias, excess, failures

@@ -80,8 +80,12 @@ class Bias:
     z: float  # the bias over its noise-predicted standard deviation
     failed: bool
 
-    def describe(self) -> str:
-        return f"bias {self.relative:+.2%} (z {self.z:+.1f})"
+    def describe(self, limit: float) -> str:
+        """The failure's line: the metric, its value and the gate it broke."""
+        return (
+            f"bias {self.relative:+.2%} exceeds the gate of {limit:.2%} "
+            f"(z {self.z:+.1f}, significant past {sidak_z():.1f})"
+        )
 
 
 def measure_bias(

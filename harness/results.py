@@ -2,11 +2,12 @@
 
 Top level: ``schema`` ("whitted-harness-results"), ``schema_version``, ``kind``
 ("conform" or "bench"), ``created`` (UTC, ISO 8601), ``environment`` (tracer
-version and git commit, Mitsuba version and variant, machine), ``faults`` (the
-planted faults of the run, empty for a real one), ``seconds``, then the kind's
-own sections: for "conform", ``passed``, ``scenes`` and ``features``; for
-"bench", ``bench``. Each conform scene carries its ``id`` (`harness.scene_ids`),
-the name of its images and section in the report.
+version and the git commit it was built from, `harness.build_info`; Mitsuba
+version and variant; machine), ``faults`` (the planted faults of the run, empty
+for a real one), ``seconds``, then the kind's own sections: for "conform",
+``passed``, ``scenes`` and ``features``; for "bench", ``bench``. Each conform
+scene carries its ``id`` (`harness.scene_ids`), the name of its images and
+section in the report.
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ import json
 import math
 import os
 import platform
-import subprocess
 from dataclasses import asdict
 from datetime import UTC, datetime
 from pathlib import Path
@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 import tracer
 
+from .build_info import build_commit
 from .conform import SceneResult, SuiteResult
 from .scene_ids import scene_ids
 
@@ -43,25 +44,11 @@ def _cpu_model() -> str:
     return platform.processor() or "unknown"
 
 
-def _git_commit() -> str | None:
-    root = Path(__file__).resolve().parents[1]
-    try:
-        out = subprocess.run(
-            ["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
-            capture_output=True,
-            text=True,
-            timeout=5,
-        )
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return out.stdout.strip() or None
-
-
 def environment(mitsuba_version: str | None = None, variant: str | None = None) -> dict[str, Any]:
     """What ran: versions, commit and machine, for the header of every result."""
     return {
         "tracer_version": tracer.__version__,
-        "git_commit": _git_commit(),
+        "git_commit": build_commit(),
         "mitsuba_version": mitsuba_version,
         "mitsuba_variant": variant,
         "machine": {

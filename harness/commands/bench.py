@@ -12,7 +12,6 @@ from tracer.atomic import quote
 from tracer.outputs import scene_inputs
 
 from ..bench import (
-    BENCH_SCENES,
     SPPS,
     TARGET_ERRORS,
     bench_record_scene,
@@ -26,6 +25,7 @@ from ..output_file import OutputFile, claim_file
 from ..plots import time_error_plot
 from ..results import SCHEMA, SCHEMA_VERSION, environment, finite_json, json_bytes, write_json
 from ..spp_option import check_spp
+from ..suite import bench_dir
 
 # The names bench's files carry in their folder's manifest.
 JSON_WRITER = "tracer bench --json"
@@ -135,10 +135,11 @@ def run_bench(
     json_path: str | Path | None = None,
     report: str | Path | None = None,
 ) -> dict:
-    """Benchmark `scenes` (default: scenes/bench/), print the tables, write the JSON."""
+    """Benchmark `scenes` (default: the suite's bench/, `harness.suite`), print the tables,
+    write the JSON."""
     for spp in spps:
         check_spp(spp)
-    paths = [Path(p) for p in scenes] or sorted(BENCH_SCENES.glob("*.toml"))
+    paths = [Path(p) for p in scenes] or sorted(bench_dir().glob("*.toml"))
     for p in paths:
         if not p.is_file():
             raise UsageError(f"{p}: no such scene file")

@@ -15,6 +15,7 @@ from traceback import format_exc
 
 import tracer
 from tracer.atomic import quote
+from tracer.errors import OutputError
 from tracer.outputs import refuse_inputs, scene_inputs
 from tracer.render import RenderTimeout
 
@@ -27,14 +28,18 @@ from ..conform import (
     select_scenes,
 )
 from ..errors import BadInputs, UsageError
+from ..github import SUMMARY_ENV, append_summary, print_annotations, summary_path
+from ..junit import junit_xml
 from ..output_dir import OutputFolder, claim_folder
 from ..output_file import OutputFile, claim_file
+from ..reproduce import reproduce_command
 from ..results import conform_record, write_json
+from ..suite import suite_dir
 from ..workers import run_in_worker, start_worker, stop_workers
 
-DEFAULT_SCENES = Path(__file__).resolve().parents[2] / "scenes"
-# The name `--json` files carry in their folder's manifest.
+# The names `--json` and `--junit` files carry in their folder's manifest.
 JSON_WRITER = "tracer conform --json"
+JUNIT_WRITER = "tracer conform --junit"
 
 
 def _row(s: SceneResult) -> str:
@@ -59,6 +64,7 @@ def _print_summary(suite: SuiteResult) -> None:
         print(f"\n{quote(s.path)}:")
         for line in s.failures:
             print(f"  {line}")
+        print(f"  reproduce: {reproduce_command(s)}")
     n, errors = len(suite.scenes), len(suite.errors)
     counts = f"{n - len(failed)} passed, {len(failed) - errors} failed"
     counts += f", {errors} could not be judged (ERROR)" if errors else ""
@@ -127,19 +133,87 @@ def _run_parallel(tasks: list[Task], jobs: int, on_outcome: Callable) -> None:
     pool.shutdown()
 
 
+@dataclass(frozen=True)
+class Outputs:
+    """The outputs of a run, each checked before any scene renders (None: not asked for)."""
+
+    folder: OutputFolder | None  # --report
+    json_out: OutputFile | None  # --json, checked
+    junit_out: OutputFile | None  # --junit, checked
+    summary: Path | None  # $GITHUB_STEP_SUMMARY with --github
+
+
+# Names the --report folder writes itself; --junit must not take one of them.
+_REPORT_NAMES = ("index.html", "results.json", "images")
+
+
+def _check_junit(junit: str | Path, json_path, folder: OutputFolder | None, inputs) -> None:
+    refuse_inputs(junit, inputs, "--junit")
+    if json_path and Path(junit).absolute() == Path(json_path).absolute():
+        raise UsageError(f"--junit {quote(junit)}: is the --json file too")
+    if folder is not None:
+        relative = Path(os.path.relpath(Path(junit).absolute(), folder.path.absolute()))
+        if relative.parts and relative.parts[0] in _REPORT_NAMES:
+            raise UsageError(
+                f"--junit {quote(junit)}: the --report folder writes {relative.parts[0]}"
+            )
+
+
+def _check_summary(path: Path, inputs) -> None:
+    refuse_inputs(path, inputs, SUMMARY_ENV)
+    target = path if path.exists() else path.parent
+    if path.is_dir() or not os.access(target, os.W_OK):
+        raise OutputError(f"{SUMMARY_ENV} {quote(path)}: cannot append to it")
+
+
 def _claim_outputs(
-    scenes: Sequence[tracer.Scene], report: str | Path | None, json_path: str | Path | None
-) -> tuple[OutputFolder | None, OutputFile | None]:
-    """The report folder claimed and the JSON output checked, both against the inputs."""
+    scenes: Sequence[tracer.Scene],
+    report: str | Path | None,
+    json_path: str | Path | None,
+    junit: str | Path | None = None,
+    github: bool = False,
+) -> Outputs:
+    """The report folder claimed and the file outputs checked, all against the inputs."""
     inputs = [f for s in scenes for f in scene_inputs(s)]
     folder = claim_folder(report, "--report") if report is not None else None
-    json_out = None
+    json_out = junit_out = None
     if json_path:
         refuse_inputs(json_path, inputs, "--json")
         if folder is not None and Path(json_path).absolute().parent == folder.path.absolute():
             raise UsageError(f"--json {quote(json_path)}: the --report folder has its results.json")
         json_out = claim_file(json_path, "--json", JSON_WRITER, inputs)
-    return folder, json_out
+    if junit:
+        _check_junit(junit, json_path, folder, inputs)
+        junit_out = claim_file(junit, "--junit", JUNIT_WRITER, inputs)
+    summary = summary_path() if github else None
+    if summary is not None:
+        _check_summary(summary, inputs)
+    return Outputs(folder, json_out, junit_out, summary)
+
+
+def _scene_paths(scenes: Sequence[str | Path], suite: str | Path | None) -> list[str | Path]:
+    """The scenes to select from: those named, else --suite DIR, else the packaged suite."""
+    if suite is None:
+        return list(scenes) or [suite_dir()]
+    if scenes:
+        raise UsageError("--suite: give scene files or --suite DIR, not both")
+    if not Path(suite).is_dir():
+        raise UsageError(f"--suite {quote(suite)}: no such folder")
+    return [suite]
+
+
+def _write_outputs(suite: SuiteResult, outputs: Outputs, json_path, junit, github: bool) -> dict:
+    """The results JSON, JUnit and GitHub output of a finished run; returns the record."""
+    record = conform_record(suite)
+    if outputs.json_out is not None:
+        write_json(record, outputs.json_out)
+    if outputs.junit_out is not None:
+        outputs.junit_out.write_bytes(junit_xml(suite))
+    if github:
+        print_annotations(suite)
+        if outputs.summary is not None:
+            append_summary(suite, outputs.summary)
+    return record
 
 
 def run_conform(
@@ -157,8 +231,12 @@ def run_conform(
     debug: bool = False,
     bench: str | Path | None = None,
     hard_cases: str | Path | None = None,
+    suite: str | Path | None = None,
+    junit: str | Path | None = None,
+    github: bool = False,
 ) -> SuiteResult:
-    """Run the suite over `scenes` (default: scenes/), print the table, write results.
+    """Run the suite over `scenes` (default: the folder `suite`, else the packaged suite,
+    `harness.suite`), print the table, write results (`json_path`, `junit`, `github`).
 
     Every scene is loaded first (`BadInputs` names each refused one, nothing renders).
     A scene that fails with an internal error or runs past `scene_timeout` seconds is
@@ -177,14 +255,15 @@ def run_conform(
             raise UsageError(f"{option}: shown only in a report, give --report DIR too")
     inputs = read_report_inputs(bench, hard_cases)
     try:
-        selected = select_scenes(scenes or [DEFAULT_SCENES], feature, allow_outside)
+        selected = select_scenes(_scene_paths(scenes, suite), feature, allow_outside)
     except BadInputs:
         raise
     except ValueError as err:
         raise UsageError(str(err)) from None
     if not selected:
         raise UsageError("no scenes selected")
-    folder, json_out = _claim_outputs(selected, report, json_path)  # before any render
+    outputs = _claim_outputs(selected, report, json_path, junit, github)  # before any render
+    folder = outputs.folder
     keep = report is not None
     tasks = [
         (s.path, tuple(faults), refresh, variant, keep, allow_outside, scene_timeout)
@@ -208,9 +287,7 @@ def run_conform(
         _run_parallel(tasks, jobs, on_outcome)
     suite = SuiteResult(results, time.perf_counter() - start, tuple(faults))
     _print_summary(suite)
-    record = conform_record(suite)
-    if json_out is not None:
-        write_json(record, json_out)
+    record = _write_outputs(suite, outputs, json_path, junit, github)
     if folder is not None:
         from ..report import write_report
 
