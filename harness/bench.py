@@ -113,6 +113,7 @@ class SceneBench:
     dispatch_seconds: dict[str, float] = field(default_factory=dict)
     numerics: dict[str, dict[str, float]] = field(default_factory=dict)
     reference_seconds: float = 0.0
+    reference_spp: int = REFERENCE_SPP
 
 
 @dataclass(frozen=True)
@@ -382,6 +383,7 @@ def bench_scene(
     scene = tracer.load_scene(path)
     cam = scene.camera
     bench = SceneBench(str(path), scene.info.title, cam.width, cam.height, scene.has_reflection)
+    bench.reference_spp = reference_spp
     log(f"{path.name}: converged reference at {reference_spp} spp (cached after the first run)")
     start = time.perf_counter()
     reference = cached_reference(scene, spp=reference_spp).image
@@ -413,7 +415,7 @@ def bench_record_scene(bench: SceneBench) -> dict:
         "title": bench.title,
         "size": [bench.width, bench.height],
         "has_reflection": bench.has_reflection,
-        "reference_spp": REFERENCE_SPP,
+        "reference_spp": bench.reference_spp,
         "reference_seconds": bench.reference_seconds,
         "runs": runs,
         "process_seconds": bench.process_seconds,

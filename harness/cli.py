@@ -152,6 +152,12 @@ def _add_bench(sub) -> None:
     p = sub.add_parser("bench", help="speed against error, the tracer beside Mitsuba")
     p.add_argument("scenes", nargs="*", help="scene files (default: scenes/bench/)")
     p.add_argument("--spp", type=int, nargs="+", help="spp list (default 1 4 16 64 256)")
+    p.add_argument(
+        "--reference-spp",
+        type=int,
+        metavar="N",
+        help="spp of the converged Mitsuba reference (default 4096; cached)",
+    )
     p.add_argument("--json", help="write the results JSON to this file")
     p.add_argument("--report", help="write bench.json into this folder (for conform --bench)")
 
@@ -252,10 +258,11 @@ def _dispatch(args: argparse.Namespace) -> int:
         )
         return _suite_status(suite)
     if args.command == "bench":
-        from .bench import SPPS
+        from .bench import REFERENCE_SPP, SPPS
         from .commands.bench import run_bench
 
-        run_bench(args.scenes, args.spp or SPPS, args.json, args.report)
+        reference_spp = REFERENCE_SPP if args.reference_spp is None else args.reference_spp
+        run_bench(args.scenes, args.spp or SPPS, args.json, args.report, reference_spp)
         return EXIT_OK
     if args.command == "export":
         from .commands.export import export

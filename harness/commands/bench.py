@@ -12,6 +12,7 @@ from tracer.atomic import quote
 from tracer.outputs import scene_inputs
 
 from ..bench import (
+    REFERENCE_SPP,
     SPPS,
     TARGET_ERRORS,
     bench_record_scene,
@@ -67,6 +68,9 @@ def _print_scene(record: dict) -> None:
 
 
 def _print_specialisations(rows: list[dict]) -> None:
+    if not rows:
+        print("\nspecialisations: not timed (`tracer bench` with no scene times them)")
+        return
     print("\nspecialisations (tracer.plan), each on and off in the same run:")
     for r in rows:
         same = "same image" if r["same_image"] else "IMAGE DIFFERS"
@@ -134,11 +138,19 @@ def run_bench(
     spps: Sequence[int] = SPPS,
     json_path: str | Path | None = None,
     report: str | Path | None = None,
+    reference_spp: int = REFERENCE_SPP,
+    specialisations: bool | None = None,
 ) -> dict:
     """Benchmark `scenes` (default: the suite's bench/, `harness.suite`), print the tables,
-    write the JSON."""
+    write the JSON. The specialisations (`specialisation_runs`) are timed on suite scenes
+    of their own; `specialisations` None times them only when no scene is named, so
+    `tracer bench SCENE` times that scene only.
+    """
+    if specialisations is None:
+        specialisations = not scenes
     for spp in spps:
         check_spp(spp)
+    check_spp(reference_spp, "--reference-spp")
     paths = [Path(p) for p in scenes] or sorted(bench_dir().glob("*.toml"))
     for p in paths:
         if not p.is_file():
@@ -148,10 +160,10 @@ def run_bench(
     ticks = cpu_ticks()
     records = []
     for p in paths:
-        records.append(bench_record_scene(bench_scene(p, spps)))
+        records.append(bench_record_scene(bench_scene(p, spps, reference_spp)))
         _print_scene(records[-1])
-    specialisations = specialisation_runs()
-    _print_specialisations(specialisations)
+    rows = specialisation_runs() if specialisations else []
+    _print_specialisations(rows)
     steal = steal_fraction(ticks)
     if steal is not None:
         print(f"CPU time taken by the host during the bench (steal): {steal:.0%}")
@@ -179,7 +191,7 @@ def run_bench(
             "spps": list(spps),
             "targets": list(TARGET_ERRORS),
             "scenes": records,
-            "specialisations": specialisations,
+            "specialisations": rows,
         },
     }
     record = finite_json(record)

@@ -88,7 +88,7 @@ def _bench_run(renderer: str, spp: int, seconds: float, error: float) -> Run:
     return Run(renderer, spp, spp, seconds, (seconds,), None, error, 10 * error, 0.99, spp, 100)
 
 
-def _scene_bench(path: Path, spps) -> SceneBench:
+def _scene_bench(path: Path, spps, reference_spp: int = 4096) -> SceneBench:
     bench = SceneBench(str(path), "Bench <scene>", 10, 10, False, reference_seconds=2.0)
     for renderer, rate in (("tracer", 0.01), ("mitsuba-stratified", 0.03)):
         bench.runs += [_bench_run(renderer, spp, rate * spp, 0.5 * spp**-0.75) for spp in spps]
@@ -122,7 +122,7 @@ def write_bench(monkeypatch, json_path: Path | None = None, report: Path | None 
     reference.choose_variant = lambda: "llvm_ad_rgb"
     monkeypatch.setitem(sys.modules, "reference", reference)
     monkeypatch.setitem(sys.modules, "mitsuba", types.SimpleNamespace(__version__="3.9.1"))
-    return command.run_bench([BENCH_SCENE], [1, 4, 16], json_path, report)
+    return command.run_bench([BENCH_SCENE], [1, 4, 16], json_path, report, specialisations=True)
 
 
 def hard_case_run() -> HardCaseRun:

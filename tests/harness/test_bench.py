@@ -161,3 +161,33 @@ def test_report_shows_headlines_and_specialisations(tmp_path):
     html = render_html(build_report(suite, conform, tmp_path, bench=record))
     assert "What each specialisation buys" in html and "no shadow rays (lone sphere)" in html
     assert "Made-up &lt;scene&gt;" in html
+
+
+def test_bench_of_named_scenes_times_them_only_at_the_reference_spp_asked(
+    tmp_path, monkeypatch, capsys
+):
+    from pathlib import Path
+
+    from harness.cli import main
+    from harness.commands import bench as command
+
+    asked = []
+
+    def bench_scene(path, spps, reference_spp=4096, log=print):
+        asked.append((Path(path).name, tuple(spps), reference_spp))
+        seconds = {"tracer": 1.0, "mitsuba": 2.0}
+        return SceneBench(
+            str(path), "mine", 4, 3, False, process_seconds=seconds, reference_spp=reference_spp
+        )
+
+    monkeypatch.setattr(command, "bench_scene", bench_scene)
+    monkeypatch.setattr(command, "specialisation_runs", lambda: pytest.fail("other scenes timed"))
+    scene = tmp_path / "mine.toml"
+    scene.write_text((Path(__file__).parents[2] / "scenes" / "sphere-one-light.toml").read_text())
+    out = tmp_path / "bench.json"
+    args = ["bench", str(scene), "--spp", "1", "--reference-spp", "16", "--json", str(out)]
+    assert main(args) == 0
+    assert asked == [("mine.toml", (1,), 16)]
+    assert '"reference_spp": 16' in out.read_text()
+    assert "specialisations: not timed" in capsys.readouterr().out
+    assert main([*args[:-4], "--reference-spp", "15"]) == 2
