@@ -21,7 +21,11 @@ $(SETUP_STAMP): pyproject.toml CMakeLists.txt
 	  fi; \
 	fi
 	$(PYTHON) -m pip install -q --upgrade pip
-	$(PYTHON) -m pip install -q -e ".[reference,harness,test]"
+	@# The build back-end and tools installed here, so the editable install builds without
+	@# isolation into build/<wheel tag>, the folder .ci/wheel-check's wheel build then reuses
+	@# (an isolated build compiles the core afresh: about 5 minutes on 2 busy cores).
+	$(PYTHON) -m pip install -q "scikit-build-core>=0.10" "nanobind>=2.0" "cmake>=3.18" ninja
+	$(PYTHON) -m pip install -q --no-build-isolation -e ".[reference,harness,test]"
 	@mkdir -p build && touch $(SETUP_STAMP)
 
 setup: $(SETUP_STAMP)
