@@ -30,6 +30,19 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
 
+class _Version(argparse.Action):
+    """`--version`: the version and the commit it was built from (`harness.build_info`),
+    asked only when the option is given (in a checkout that runs git)."""
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        import tracer
+
+        from .build_info import build_commit
+
+        print(f"tracer {tracer.__version__} ({build_commit() or 'commit unknown'})")
+        parser.exit(EXIT_OK)
+
+
 def _add_render(sub) -> None:
     p = sub.add_parser("render", help="render one scene to .png, .exr or .npy")
     p.add_argument("scene")
@@ -170,10 +183,8 @@ def _add_export(sub) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    import tracer
-
     parser = _Parser(prog="tracer", description=__doc__.split("\n\n")[1])
-    parser.add_argument("--version", action="version", version=f"tracer {tracer.__version__}")
+    parser.add_argument("--version", action=_Version, nargs=0, help="print the version and commit")
     parser.add_argument(
         "--debug",
         action="store_true",

@@ -19,13 +19,13 @@ import argparse
 import sys
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import tracer
 
 from .conform import SUITE_SEED, conform_scene, select_scenes
 from .feature_masks import feature_mask
 from .metrics import compare_images
+from .suite import suite_dir
 
 # fault -> the feature whose verdict must catch it
 FAULT_FEATURE: dict[str, str] = {
@@ -42,7 +42,6 @@ FAULT_FEATURE: dict[str, str] = {
 # threshold: the gate's own 0.05).
 AFFECTED_DELTA_E = 0.05
 DEFAULT_SPPS = (16, 64, 256)
-SCENES = Path(__file__).resolve().parents[1] / "scenes"
 
 
 @dataclass(frozen=True)
@@ -113,11 +112,11 @@ def summary(results: Sequence[Trial]) -> list[str]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m harness.fault_catch", description=__doc__)
-    parser.add_argument("scenes", nargs="*", help="scene files or folders (default: scenes/)")
+    parser.add_argument("scenes", nargs="*", help="scene files or folders (default: the suite)")
     parser.add_argument("--spp", type=int, nargs="+", default=list(DEFAULT_SPPS))
     parser.add_argument("--fault", action="append", choices=sorted(FAULT_FEATURE))
     args = parser.parse_args(argv)
-    scenes = select_scenes(args.scenes or [SCENES])
+    scenes = select_scenes(args.scenes or [suite_dir()])
     results = trials(scenes, args.spp, args.fault or tuple(FAULT_FEATURE))
     for line in summary(results):
         print(line)

@@ -81,6 +81,8 @@ def test_the_commit_recorded_at_build_time_is_the_one_stamped(installed):
     )
     out = _run(installed, COMMIT)
     assert out.stdout.strip() == "0123abc", out.stderr
+    out = _run(installed, "from harness.cli import main; main(['--version'])")
+    assert out.stdout == f"tracer {tracer.__version__} (0123abc)\n", out.stderr
 
 
 def test_conform_with_no_arguments_runs_the_packaged_suite(installed):
