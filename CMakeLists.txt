@@ -62,9 +62,12 @@ target_link_libraries(_core PRIVATE tracer_core)
 # routines across files (about 3% fewer instructions per sample); off where the
 # toolchain lacks it. It changes no arithmetic: there is no -ffast-math and no
 # contraction into FMA (-ffp-contract=off above), so images stay bit-identical.
+# TRACER_IPO=OFF: the mutation test's builds (harness/mutation) rebuild one file in
+# seconds instead of relinking the whole core with LTO; the digests stay the same.
+option(TRACER_IPO "Link-time optimisation where the toolchain has it" ON)
 include(CheckIPOSupported)
 check_ipo_supported(RESULT tracer_ipo OUTPUT tracer_ipo_why LANGUAGES CXX)
-if(tracer_ipo AND NOT TRACER_SANITIZE)
+if(tracer_ipo AND TRACER_IPO AND NOT TRACER_SANITIZE)
   set_property(TARGET tracer_core _core PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
 endif()
 install(TARGETS _core LIBRARY DESTINATION tracer)

@@ -7,7 +7,7 @@ BENCH ?=
 APT_PACKAGES = libllvm19 chromium chromium-driver clang-format valgrind
 SETUP_STAMP = build/.setup-done
 
-.PHONY: setup conform test pytest lint format sanitize
+.PHONY: setup conform test pytest lint format sanitize mutation
 
 # Debian's libllvm19 lets Mitsuba's llvm_ad_rgb variant run (libLLVM 14/15 fail);
 # chromium drives the report's browser test.
@@ -65,6 +65,13 @@ sanitize: setup
 	$(SAN)/venv/bin/pip install -q numpy pillow OpenEXR plyfile openimageio tifffile pytest hypothesis
 	cd $(SAN) && $(SAN_ENV) PYTHONPATH=pkg:$(CURDIR) TRACER_FUZZ_EXAMPLES=200 venv/bin/python \
 	  -m pytest $(CURDIR)/tests/tracer -q -p no:cacheprovider --import-mode=importlib
+
+# The mutation score of the C++ core (harness/mutation; hours on 2 cores, outside CI):
+# MUTANTS compiling mutants, a seed drawn and printed unless MUTATION_SEED is given.
+MUTANTS ?= 200
+mutation: setup
+	$(PYTHON) -m harness.mutation --count $(MUTANTS) $(if $(MUTATION_SEED),--seed $(MUTATION_SEED)) \
+	  --json build/mutation.json
 
 lint: setup
 	$(PYTHON) -m ruff check .
