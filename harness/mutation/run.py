@@ -131,6 +131,23 @@ class Session:
                 raise RuntimeError(f"the unchanged core fails stage {stage}: {r.reason}")
             self.run.baseline_seconds[stage] = round(r.seconds, 1)
             self.say(f"  baseline {stage}: {r.seconds:.1f} s")
+        self.say(f"  the unchanged core gives the committed digests: {self._golden_entries()}")
+
+    def _golden_entries(self) -> int:
+        """How many committed golden digests this build reproduces (all, or an error):
+        a build without LTO must give the installed build's bytes for the run to mean
+        anything about the installed core."""
+        from harness.digests.library import default_file, load
+
+        golden = load(default_file(full=False)).digests
+        recorded = json.loads((self.stages.baseline / "digests.json").read_text())
+        for scene, modes in golden.items():
+            for mode, d in modes.items():
+                if recorded.get(f"{scene} {mode}") != d.digest:
+                    raise RuntimeError(
+                        f"the unchanged core's build changes the digest {scene} {mode}"
+                    )
+        return sum(len(m) for m in golden.values())
 
     def judge(self, m: Mutant) -> Outcome:
         start = time.perf_counter()
