@@ -139,6 +139,7 @@ def _add_conform(sub) -> None:
     p.add_argument("--failures-only", action="store_true", help="report only failing scenes")
     p.add_argument("--bench", metavar="FILE", help="show this tracer bench --json file")
     p.add_argument("--hard-cases", metavar="FILE", help="show this harness.hardcases --json table")
+    p.add_argument("--mutation", metavar="FILE", help="show this harness.mutation --json record")
     p.add_argument("--refresh", action="store_true", help="re-render cached references")
     p.add_argument("--variant", help="Mitsuba variant (default llvm_ad_rgb)")
     p.add_argument(
@@ -263,6 +264,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             debug=args.debug,
             bench=args.bench,
             hard_cases=args.hard_cases,
+            mutation=args.mutation,
             suite=args.suite,
             junit=args.junit,
             github=args.github,

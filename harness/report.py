@@ -158,6 +158,7 @@ def build_report(
     failures_only: bool = False,
     bench: dict | None = None,
     hard_cases: dict | None = None,
+    mutation: dict | None = None,
 ) -> Report:
     """The report's data, writing each scene's images into `images_dir`.
 
@@ -189,6 +190,7 @@ def build_report(
         bench=_bench_plots(bench),
         bench_specialisations=bench["bench"]["specialisations"] if bench else None,
         hard_cases=hard_cases,
+        mutation=mutation,
     )
 
 
@@ -274,7 +276,13 @@ def write_report(
     with folder.staging() as staging:
         try:
             report = build_report(
-                suite, record, staging, failures_only, inputs.bench, inputs.hard_cases
+                suite,
+                record,
+                staging,
+                failures_only,
+                inputs.bench,
+                inputs.hard_cases,
+                inputs.mutation,
             )
             (staging / "results.json").write_text(json.dumps(record, indent=1, allow_nan=False))
             (staging / "index.html").write_text(render_html(report), encoding="utf-8")

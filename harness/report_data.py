@@ -73,3 +73,4 @@ class Report:
     bench: list[dict] | None = None  # per bench scene: plot (harness.plots) and headlines
     bench_specialisations: list[dict] | None = None  # on/off timings
     hard_cases: dict | None = None  # the hard-case table (harness.hardcases JSON)
+    mutation: dict | None = None  # the mutation run (harness.mutation JSON)

@@ -1,7 +1,8 @@
 """The report's inputs besides the conformance run: only the files named on the command line.
 
-`tracer conform --report DIR --bench FILE --hard-cases FILE` shows a
-`tracer bench --json` record and a `python -m harness.hardcases --json` table;
+`tracer conform --report DIR --bench FILE --hard-cases FILE --mutation FILE` shows a
+`tracer bench --json` record, a `python -m harness.hardcases --json` table and a
+`python -m harness.mutation --json` record;
 nothing is picked up from DIR. Each file is read as untrusted input before any
 scene renders, so a bad one costs one line and exit 2, not a run. A section
 whose file is not named says "not run".
@@ -23,11 +24,14 @@ class ReportInputs:
 
     bench: dict[str, Any] | None = None
     hard_cases: dict[str, Any] | None = None
+    mutation: dict[str, Any] | None = None
     files: tuple[Path, ...] = ()
 
 
 def read_report_inputs(
-    bench: str | Path | None = None, hard_cases: str | Path | None = None
+    bench: str | Path | None = None,
+    hard_cases: str | Path | None = None,
+    mutation: str | Path | None = None,
 ) -> ReportInputs:
     """Read and check the named files.
 
@@ -36,9 +40,12 @@ def read_report_inputs(
     tracer.SceneError
         A file is unreadable, too large, not JSON or not of its schema.
     """
-    named = [Path(p) for p in (bench, hard_cases) if p is not None]
+    from .mutation.record_shape import read_record
+
+    named = [Path(p) for p in (bench, hard_cases, mutation) if p is not None]
     return ReportInputs(
         bench=read_bench(bench) if bench is not None else None,
         hard_cases=read_table(hard_cases) if hard_cases is not None else None,
+        mutation=read_record(mutation) if mutation is not None else None,
         files=tuple(named),
     )

@@ -231,6 +231,7 @@ def run_conform(
     debug: bool = False,
     bench: str | Path | None = None,
     hard_cases: str | Path | None = None,
+    mutation: str | Path | None = None,
     suite: str | Path | None = None,
     junit: str | Path | None = None,
     github: bool = False,
@@ -241,7 +242,7 @@ def run_conform(
     Every scene is loaded first (`BadInputs` names each refused one, nothing renders).
     A scene that fails with an internal error or runs past `scene_timeout` seconds is
     recorded as an error (`SceneResult.error`) and the others go on; with `debug`,
-    the error's traceback is printed. `bench` and `hard_cases` name the other files
+    the error's traceback is printed. `bench`, `hard_cases` and `mutation` name the files
     the report shows (`harness.report_inputs`); they are checked before any scene renders.
     """
     from ..report_inputs import read_report_inputs
@@ -250,10 +251,11 @@ def run_conform(
         raise UsageError(f"-j: expected at least 1, got {jobs}")
     if scene_timeout is not None and not (math.isfinite(scene_timeout) and scene_timeout > 0):
         raise UsageError(f"--scene-timeout: expected a positive number, got {scene_timeout:g}")
-    for option, value in (("--bench", bench), ("--hard-cases", hard_cases)):
+    named = (("--bench", bench), ("--hard-cases", hard_cases), ("--mutation", mutation))
+    for option, value in named:
         if value is not None and report is None:
             raise UsageError(f"{option}: shown only in a report, give --report DIR too")
-    inputs = read_report_inputs(bench, hard_cases)
+    inputs = read_report_inputs(bench, hard_cases, mutation)
     try:
         selected = select_scenes(_scene_paths(scenes, suite), feature, allow_outside)
     except BadInputs:
