@@ -1,7 +1,10 @@
 """`python -m harness.hardcases [--json PATH] [--no-mitsuba]`: measure and print the table.
 
-Exit status 0 when the tracer passes every case, 1 when it fails one, 2 on bad
-usage, 130 when interrupted (no JSON is written then).
+Every figure of every column is then checked against its expected range
+(`expected.EXPECTED`, `gates.check`): one line per figure out of range, naming
+case, column, figure, range and reason. Exit status 0 when every figure is in
+range, 1 when one is not, 2 on bad usage, 130 when interrupted (no JSON is
+written then).
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from tracer.errors import OutputError
 
 from ..errors import UsageError
 from ..output_file import claim_file
+from .gates import check
 from .registry import run_all
 from .table import TABLE_WRITER, format_header, format_row, format_table, write_table
 
@@ -45,7 +49,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         except (UsageError, OutputError) as err:  # a file of others arrived meanwhile
             print(f"{parser.prog}: error: {err}", file=sys.stderr)
             return 2
-    return 0 if all(r.tracer_passes for r in run.records) else 1
+    outside = check(run)
+    for line in outside:
+        print(f"out of range: {line}")
+    columns = "every column" if run.variant else "every column but Mitsuba's (skipped)"
+    print(f"gates: {len(outside)} figures out of range ({columns} of {len(run.records)} cases)")
+    return 1 if outside else 0
 
 
 if __name__ == "__main__":

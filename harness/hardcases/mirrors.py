@@ -38,13 +38,45 @@ def _escapes(counts: np.ndarray) -> float:
     return per_million(int((counts < BOUNCES).sum()), len(counts))
 
 
-def mirror_sphere(offset: float, mitsuba: bool = True) -> CaseRecord:
-    """Rays from inside a unit mirror sphere whose centre is `offset` from the origin."""
+def sphere_rays(offset: float) -> tuple[Sphere, np.ndarray, np.ndarray]:
+    """The unit mirror sphere centred `offset` from the origin and the rays inside it."""
     gen = rng(10)
     centre = f32(np.array([offset, 0.5 * offset, 0.0]))
     o = f32(centre + _inside_points(gen, RAYS, 0.9))
     d = f32(random_directions(gen, RAYS))
-    sphere = Sphere(tuple(centre), 1.0, MIRROR)
+    return Sphere(tuple(centre), 1.0, MIRROR), o, d
+
+
+def cylinder_rays(radius: float) -> tuple[InfiniteCylinder, np.ndarray, np.ndarray]:
+    """The infinite mirror cylinder (axis y) of `radius` and the rays inside it."""
+    gen = rng(11)
+    r = f32_scalar(radius)
+    o = f32(_inside_points(gen, RAYS, 0.9 * r))
+    d = random_directions(gen, RAYS)
+    d[:, 1] = np.clip(d[:, 1], -MAX_AXIAL, MAX_AXIAL)
+    d = f32(unit(d))
+    return InfiniteCylinder("y", (0.0, 0.0, 0.0), r, MIRROR), o, d
+
+
+def chords(o: np.ndarray, d: np.ndarray, centre, radius: float, across=(0, 1, 2)) -> np.ndarray:
+    """Each ray's chord length in t (the t between two successive reflections).
+
+    Reflection in a sphere keeps a ray's distance p from the centre, and in a
+    cylinder its distance from the axis and its angle to it (`across`: the
+    coordinates across the axis), so every chord of a trapped ray has the same
+    length, 2 sqrt(r^2 - p^2) / |d across|.
+    """
+    k = list(across)
+    f, w = (o - np.asarray(centre, dtype=float))[:, k], d[:, k]
+    a = np.einsum("ij,ij->i", w, w)
+    b = np.einsum("ij,ij->i", f, w)
+    p2 = np.einsum("ij,ij->i", f, f) - b * b / a
+    return 2.0 * np.sqrt(radius * radius - p2) / np.sqrt(a)
+
+
+def mirror_sphere(offset: float, mitsuba: bool = True) -> CaseRecord:
+    """Rays from inside a unit mirror sphere whose centre is `offset` from the origin."""
+    sphere, o, d = sphere_rays(offset)
     figures = bounce_figures([sphere], o, d, BOUNCES, _escapes, SPAWN_MODES, mitsuba)
     return CaseRecord(
         f"mirror-sphere-inside-at-{power_label(offset)}",
@@ -60,13 +92,8 @@ def mirror_sphere(offset: float, mitsuba: bool = True) -> CaseRecord:
 
 def mirror_cylinder(radius: float, mitsuba: bool = True) -> CaseRecord:
     """Rays from inside an infinite mirror cylinder (axis y) of `radius`."""
-    gen = rng(11)
-    r = f32_scalar(radius)
-    o = f32(_inside_points(gen, RAYS, 0.9 * r))
-    d = random_directions(gen, RAYS)
-    d[:, 1] = np.clip(d[:, 1], -MAX_AXIAL, MAX_AXIAL)
-    d = f32(unit(d))
-    cyl = InfiniteCylinder("y", (0.0, 0.0, 0.0), r, MIRROR)
+    cyl, o, d = cylinder_rays(radius)
+    r = cyl.radius
     figures = bounce_figures(
         [cyl],
         o,

@@ -1,10 +1,12 @@
-"""The hard-case records, measured once per test session without Mitsuba."""
+"""The hard-case records, measured once per test session (with Mitsuba where it runs)."""
 
 from __future__ import annotations
 
+import importlib.util
+
 import pytest
 
-from harness.hardcases import CASES, run_all
+from harness.hardcases import CASES, Run, run_all
 from harness.hardcases.record import CaseRecord
 
 
@@ -16,6 +18,18 @@ def case_id(case) -> str:
 
 
 @pytest.fixture(scope="session")
-def records() -> dict[str, CaseRecord]:
-    """Every case's record by name (Mitsuba skipped: its column is None)."""
-    return {r.name: r for r in run_all(mitsuba=False, cases=CASES).records}
+def run() -> Run:
+    """Every case, with the Mitsuba column where Mitsuba is installed and its variant
+    loads (else without it: `Run.variant` is None and the column None)."""
+    if importlib.util.find_spec("mitsuba") is not None:
+        try:
+            return run_all(mitsuba=True, cases=CASES)
+        except Exception:  # no usable LLVM: the variant refuses; the column is skipped
+            pass
+    return run_all(mitsuba=False, cases=CASES)
+
+
+@pytest.fixture(scope="session")
+def records(run) -> dict[str, CaseRecord]:
+    """Every case's record by name."""
+    return {r.name: r for r in run.records}

@@ -1,30 +1,31 @@
-"""Mitsuba's figures, asserted only where they are stable: its ShadowEpsilon drops an
-occluder that sits closer to the light than ~9e-4 of the segment."""
+"""Mitsuba's column of every hard case against the figures measured with `MITSUBA_MEASURED`
+(`harness.hardcases.expected`); skipped where Mitsuba does not run."""
 
 from __future__ import annotations
 
 import pytest
 
-from harness.hardcases import near_light
+from harness.hardcases.expected import EXPECTED
+from harness.hardcases.gates import check_record
 from harness.hardcases.record import MITSUBA, TRACER
-
-pytest.importorskip("mitsuba")
 
 
 @pytest.fixture(scope="module")
-def occluders():
-    try:
-        return {f: near_light.occluder_near_light(f, mitsuba=True) for f in (1e-2, 1e-4, 1e-7)}
-    except Exception as exc:  # no usable LLVM: the variant refuses, say why
-        pytest.skip(f"Mitsuba unavailable: {exc}")
+def measured(run):
+    if run.variant is None:
+        pytest.skip("Mitsuba unavailable: its column was not measured")
+    return {r.name: r for r in run.records}
 
 
-def test_mitsuba_keeps_occluders_far_from_the_light(occluders):
-    assert occluders[1e-2].figures[MITSUBA] == 0.0
+def test_every_mitsuba_figure_is_as_measured(measured):
+    problems = [
+        line for r in measured.values() for line in check_record(r, EXPECTED[r.name], (MITSUBA,))
+    ]
+    assert problems == []
 
 
-@pytest.mark.parametrize("fraction", [1e-4, 1e-7])
-def test_mitsuba_loses_occluders_near_the_light(occluders, fraction):
-    record = occluders[fraction]
-    assert record.figures[MITSUBA] == 100.0
-    assert record.figures[TRACER] == 0.0
+@pytest.mark.parametrize("fraction", ["1e-4", "1e-7"])
+def test_mitsuba_loses_occluders_near_the_light(measured, fraction):
+    """Its ShadowEpsilon drops an occluder closer to the light than ~9e-4 of the segment."""
+    record = measured[f"occluder-near-light-{fraction}"]
+    assert (record.figures[MITSUBA], record.figures[TRACER]) == (100.0, 0.0)

@@ -77,7 +77,8 @@ def test_report_folder_and_its_files_follow_the_umask(tmp_path, no_mitsuba):
 
 
 def _hard_cases(mitsuba: bool = True, on_record=None) -> Run:
-    record = CaseRecord("far-sphere-1", "s", "t", "m", "u", {"tracer": 0.0})
+    figures = {"tracer": 0.0, "tutorial": 0.625}  # as expected.EXPECTED has it
+    record = CaseRecord("far-sphere-1e3", "s", "t", "m", "u", figures)
     if on_record:
         on_record(record)
     return Run((record,), None, None)
