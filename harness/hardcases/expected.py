@@ -72,8 +72,8 @@ def _sphere_escapes(offset: float) -> float:
     return _chord_escapes(o, d, sphere.center, sphere.radius, (0, 1, 2))
 
 
-def _cylinder_escapes(radius: float) -> float:
-    cyl, o, d = mirrors.cylinder_rays(radius)
+def _cylinder_escapes(radius: float, length: float = 1.0) -> float:
+    cyl, o, d = mirrors.cylinder_rays(radius, length)
     return _chord_escapes(o, d, cyl.center, cyl.radius, (0, 2))
 
 
@@ -131,6 +131,10 @@ EXPECTED: dict[str, dict[str, Expect]] = {
         _m(39.875, "float32 cannot tell an approach 1e-7 from the radius"),
         mitsuba(23.025, "float32 cannot tell an approach 1e-7 from the radius"),
     ),
+    "tangent-at-surface": _hits(
+        _m(0.0, "float32 keeps b = 0 and c = 0 on these integers: t = 0 is out of range too"),
+        mitsuba(108.0, "it hits every cylinder ray at t ~ 0 (its stand-in is a cylinder shape)"),
+    ),
     "huge-sphere-2^20": _hits(
         _m(0.11085708201877048, "c = |f|^2 - r^2 cancels in float32"),
         mitsuba(0.12108162398143288, "float32 t on a radius of 2^20"),
@@ -163,6 +167,12 @@ EXPECTED: dict[str, dict[str, Expect]] = {
         closed(_cylinder_escapes(1e-4), CHORD),
         closed(1e6, SKIP_MIRROR),
         closed(_cylinder_escapes(1e-4), CHORD),
+        mitsuba(250.0, "one ray of 4000 escapes"),
+    ),
+    "mirror-cylinder-inside-r-1e-4-d-4": _row(
+        closed(_cylinder_escapes(1e-4, 4.0), CHORD),
+        closed(1e6, SKIP_MIRROR),
+        closed(_cylinder_escapes(1e-4, 4.0), CHORD),
         mitsuba(250.0, "one ray of 4000 escapes"),
     ),
     "self-shadow-mesh-at-0": _row(
@@ -211,6 +221,10 @@ EXPECTED: dict[str, dict[str, Expect]] = {
     "closed-mesh-edges": _hits(_m(117013.88888888889, MOLLER_TRUMBORE), mitsuba(0.0)),
     "closed-mesh-random": _hits(_m(0.0, "random rays almost never meet an edge"), mitsuba(0.0)),
     "quad-shared-diagonal": _hits(_m(466.0, MOLLER_TRUMBORE), mitsuba(0.0)),
+    "triangle-grid-exact-edges": _hits(
+        _m(0.0, "Moller-Trumbore's inclusive bounds count a barycentric of exactly 0"),
+        mitsuba(0.0),
+    ),
     "degenerate-triangles": _hits(
         _m(0.0, "Moller-Trumbore's zero determinant rejects zero-area triangles"),
         mitsuba(47.0, "Embree's robust test reports hits on some zero-area triangles"),
@@ -250,6 +264,13 @@ EXPECTED: dict[str, dict[str, Expect]] = {
         mitsuba(0.0),
     ),
     "capped-cylinder-parallel-to-axis": _hits(no_figure(NO_TUTORIAL_FINITE), mitsuba(0.0)),
+    "capped-cylinder-end-on": _hits(no_figure(NO_TUTORIAL_FINITE), mitsuba(0.0)),
+    "capped-cylinder-occluder": _row(
+        _m(0.0, "float32 floor points far from the cylinder's caps: no verdict wrong"),
+        closed(0.0, "skipping the floor leaves the cylinder, hit robustly, and nothing else"),
+        closed(0.0, ROBUST_EPSILON),
+        mitsuba(0.0),
+    ),
     "thin-cylinder-1e-4": _hits(
         _m(50.06666666666667, FLOAT_QUADRATIC),
         mitsuba(51.93333333333333, "float32 across a thin cylinder"),

@@ -47,14 +47,17 @@ def sphere_rays(offset: float) -> tuple[Sphere, np.ndarray, np.ndarray]:
     return Sphere(tuple(centre), 1.0, MIRROR), o, d
 
 
-def cylinder_rays(radius: float) -> tuple[InfiniteCylinder, np.ndarray, np.ndarray]:
-    """The infinite mirror cylinder (axis y) of `radius` and the rays inside it."""
+def cylinder_rays(
+    radius: float, length: float = 1.0
+) -> tuple[InfiniteCylinder, np.ndarray, np.ndarray]:
+    """The infinite mirror cylinder (axis y) of `radius` and the rays inside it, their
+    directions `length` long (a power of two keeps them exact)."""
     gen = rng(11)
     r = f32_scalar(radius)
     o = f32(_inside_points(gen, RAYS, 0.9 * r))
     d = random_directions(gen, RAYS)
     d[:, 1] = np.clip(d[:, 1], -MAX_AXIAL, MAX_AXIAL)
-    d = f32(unit(d))
+    d = f32(unit(d)) * length
     return InfiniteCylinder("y", (0.0, 0.0, 0.0), r, MIRROR), o, d
 
 
@@ -74,6 +77,10 @@ def chords(o: np.ndarray, d: np.ndarray, centre, radius: float, across=(0, 1, 2)
     return 2.0 * np.sqrt(radius * radius - p2) / np.sqrt(a)
 
 
+def _length_label(length: float) -> str:
+    return "" if length == 1.0 else f"-d-{length:g}"
+
+
 def mirror_sphere(offset: float, mitsuba: bool = True) -> CaseRecord:
     """Rays from inside a unit mirror sphere whose centre is `offset` from the origin."""
     sphere, o, d = sphere_rays(offset)
@@ -90,9 +97,10 @@ def mirror_sphere(offset: float, mitsuba: bool = True) -> CaseRecord:
     )
 
 
-def mirror_cylinder(radius: float, mitsuba: bool = True) -> CaseRecord:
-    """Rays from inside an infinite mirror cylinder (axis y) of `radius`."""
-    cyl, o, d = cylinder_rays(radius)
+def mirror_cylinder(radius: float, mitsuba: bool = True, length: float = 1.0) -> CaseRecord:
+    """Rays from inside an infinite mirror cylinder (axis y) of `radius`, directions
+    `length` long: a fixed epsilon is a distance, so it must not depend on `length`."""
+    cyl, o, d = cylinder_rays(radius, length)
     r = cyl.radius
     figures = bounce_figures(
         [cyl],
@@ -105,9 +113,9 @@ def mirror_cylinder(radius: float, mitsuba: bool = True) -> CaseRecord:
         standin_size=CYLINDER_STANDIN_RADII * r,
     )
     return CaseRecord(
-        f"mirror-cylinder-inside-r-{power_label(radius)}",
-        f"{RAYS} random rays (|d.y| <= {MAX_AXIAL}) from inside an infinite mirror cylinder "
-        f"of radius {r:g} along y, {BOUNCES} bounces each",
+        f"mirror-cylinder-inside-r-{power_label(radius)}" + _length_label(length),
+        f"{RAYS} random rays (|d.y| <= {MAX_AXIAL}, |d| = {length:g}) from inside an infinite "
+        f"mirror cylinder of radius {r:g} along y, {BOUNCES} bounces each",
         _TRUTH,
         "rays escaping",
         "per million rays",

@@ -29,10 +29,12 @@ CASES: tuple[Case, ...] = (
     *(partial(spheres.far_sphere, ratio) for ratio in (1e3, 1e4, 1e5)),
     *(partial(spheres.tiny_sphere, radius) for radius in (1e-4, 1e-6)),
     *(partial(spheres.grazing_sphere, k) for k in (3, 5, 7)),
+    spheres.tangent_at_surface,
     spheres.huge_sphere,
     *(partial(spheres.concentric_spheres, gap) for gap in (1e-3, 1e-5, 1e-7)),
     *(partial(mirrors.mirror_sphere, offset) for offset in (0.0, 1e4)),
     *(partial(mirrors.mirror_cylinder, radius) for radius in (1.0, 1e-4)),
+    partial(mirrors.mirror_cylinder, 1e-4, length=4.0),
     *(
         partial(f, offset)
         for offset in (0.0, 1e3, 1e4, 1e5)
@@ -42,11 +44,14 @@ CASES: tuple[Case, ...] = (
     closed_mesh.at_edges,
     closed_mesh.random_rays,
     triangles.shared_diagonal,
+    triangles.exact_edges,
     triangles.degenerate_triangles,
     planes.coplanar_floors,
     *(partial(near_light.occluder_near_light, 10.0**-k) for k in range(1, 8)),
     cylinders.parallel_infinite,
     cylinders.parallel_capped,
+    cylinders.end_on_capped,
+    cylinders.capped_occluder,
     *(partial(cylinders.thin_cylinder, radius) for radius in (1e-4, 1e-5, 1e-6)),
     *(partial(planes.grazing_plane, k) for k in (1, 3, 5, 7)),
     planes.parallel_plane,

@@ -1,15 +1,17 @@
-"""Sphere cases: far, tiny, near tangency, huge, and concentric with shrinking gaps.
+"""Sphere cases: far, tiny, near tangency, tangent at the surface, huge, and concentric
+with shrinking gaps.
 
 Rays start at or near the origin; the sphere is `distance` away. The truth is
 the exact hit/miss (or t) of each float32 ray on the float32 sphere
-(`exact.sphere_hits`).
+(`exact.sphere_hits`); for rays tangent at the surface (a cylinder's too) it is
+the closed form: a double root at t = 0, a miss.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from tracer.scene import Sphere
+from tracer.scene import InfiniteCylinder, Sphere
 
 from . import exact
 from .inputs import f32, f32_scalar, rng, unit
@@ -162,4 +164,66 @@ def concentric_spheres(gap: float, mitsuba: bool = True) -> CaseRecord:
         "% of rays",
         figures,
         samples=RAYS,
+    )
+
+
+# Tangent from the surface: integer points of a sphere of radius 9 (x^2 + y^2 +
+# z^2 = 81) and of an infinite cylinder of radius 5 along z (x^2 + y^2 = 25),
+# each with integer directions exactly perpendicular to the radius there. Then
+# b = 0, l = r and disc = 0 exactly: the double root t = 0 (quadratic.h's q == 0),
+# which the open range t > 0 leaves out, so every ray misses.
+TANGENT_SPHERE_R = 9
+TANGENT_CYLINDER_R = 5
+TANGENT_CENTRE = (16.0, -8.0, 4.0)
+
+
+def _integer_points(r: int, dims: int) -> np.ndarray:
+    span = range(-r, r + 1)
+    grid = np.array(np.meshgrid(*[span] * dims, indexing="ij")).reshape(dims, -1).T
+    return grid[(grid**2).sum(1) == r * r].astype(float)
+
+
+def _tangent_rays(points: np.ndarray, helpers: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Integer directions perpendicular to each radius: its cross products with `helpers`."""
+    d = np.cross(points[:, None, :], helpers[None, :, :]).reshape(-1, 3)
+    o = np.repeat(points, len(helpers), axis=0)
+    keep = (d != 0).any(axis=1)
+    return o[keep], d[keep]
+
+
+def _combined(a: dict, b: dict) -> dict:
+    return {k: None if a[k] is None else a[k] + b[k] for k in a}
+
+
+def tangent_at_surface(mitsuba: bool = True) -> CaseRecord:
+    """Rays from exact points of a sphere and a cylinder, exactly tangent there: all miss."""
+    centre = np.asarray(TANGENT_CENTRE)
+    helpers = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1], [1, -2, 3]], float)
+    so, sd = _tangent_rays(_integer_points(TANGENT_SPHERE_R, 3), helpers)
+    circle = _integer_points(TANGENT_CYLINDER_R, 2)
+    ring = np.concatenate([np.c_[circle, np.full(len(circle), z)] for z in (-3.0, 0.0, 5.0)])
+    co, cd = _tangent_rays(ring * [1, 1, 0], np.array([[0, 0, 1]], float))
+    cd = np.concatenate([cd + [0, 0, dz] for dz in (-2.0, 0.0, 1.0)])
+    co = np.tile(co + ring * [0, 0, 1], (3, 1))
+
+    def score(t, prim):
+        return float((np.isfinite(t) | np.isnan(t) | (prim >= 0)).sum())
+
+    sphere = Sphere(tuple(centre), float(TANGENT_SPHERE_R), MATTE)
+    cylinder = InfiniteCylinder("z", tuple(centre), float(TANGENT_CYLINDER_R), MATTE)
+    figures = _combined(
+        hit_figures([sphere], so + centre, sd, score, INTERSECT_MODES, mitsuba),
+        hit_figures([cylinder], co + centre * [1, 1, 0], cd, score, INTERSECT_MODES, mitsuba),
+    )
+    n = len(so) + len(co)
+    return CaseRecord(
+        "tangent-at-surface",
+        f"{len(so)} rays from integer points of a sphere of radius {TANGENT_SPHERE_R} and "
+        f"{len(co)} from integer points of a cylinder of radius {TANGENT_CYLINDER_R} (along "
+        "z), integer directions exactly perpendicular to the radius",
+        "closed form: b = 0 and l = r exactly, the double root t = 0 is outside t > 0",
+        "hits or NaN t",
+        f"rays of {n}",
+        figures,
+        samples=n,
     )

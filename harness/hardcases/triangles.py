@@ -1,10 +1,12 @@
-"""Two triangle cases: the shared diagonal of a quad, and degenerate triangles.
+"""Triangle cases: the shared diagonal of a quad, exact edges of integer grids, and
+degenerate triangles.
 
 Shared diagonal: a planar quad split along its diagonal into two triangles
 (two scene objects with the same vertex values); rays aimed exactly at points
 of the diagonal must hit one of them. Degenerate triangles (collinear
 vertices, a repeated vertex, all three equal) have no area: rays aimed exactly
-at them must miss, with no NaN.
+at them must miss, with no NaN. Exact edges: rays whose edge function is
+exactly 0 must still be counted by the triangles sharing the edge.
 """
 
 from __future__ import annotations
@@ -93,4 +95,106 @@ def degenerate_triangles(mitsuba: bool = True) -> CaseRecord:
         f"rays of {len(targets)}",
         figures,
         samples=len(targets),
+    )
+
+
+# Exact edges: a GRID x GRID grid of unit squares with integer vertices, split
+# along alternating diagonals, in each of the three coordinate planes. Rays come
+# along the plane's normal and at dyadic tilts (`EXACT_TILTS`, in the plane's own
+# axes), through dyadic points of interior edges and through interior vertices,
+# so every product of the watertight test is exact and the edge function of the
+# edge aimed at is exactly 0: the triangles sharing it must still count the ray.
+# Each plane holds 9 copies of the grid side by side, one per rotation of the
+# vertex lists of the squares' first and second triangles, so that every shared
+# edge is, in some copy, the same edge function (v0 -> v1) of both its triangles.
+GRID = 4
+EDGE_POINTS = (0.25, 0.5, 0.75)
+EXACT_TILTS = ((0.0, 0.0), (0.25, 0.125), (-0.5, 0.25), (0.125, -0.5))
+# Each plane's grid axes (u, v), its normal axis, and where it sits along the
+# normal: far enough apart that no ray reaches another plane's grids.
+PLANES = (((0, 1), 2, 0.0), ((1, 2), 0, -100.0), ((2, 0), 1, -100.0))
+ROTATIONS = tuple((r1, r2) for r1 in range(3) for r2 in range(3))
+# Copies of the grid lie this far apart along u: a tilted ray drifts <= 0.5.
+COPY_STEP = 2 * GRID
+
+
+def _grid() -> tuple[np.ndarray, np.ndarray]:
+    """Vertices (u, v) and faces of the grid, counter-clockwise, diagonals alternating;
+    faces 2k and 2k + 1 are the first and second triangles of square k."""
+    n = GRID + 1
+    uv = np.array([(i, j) for j in range(n) for i in range(n)], float)
+    faces = []
+    for j in range(GRID):
+        for i in range(GRID):
+            a, b, c, d = j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i
+            faces += [[a, b, c], [a, c, d]] if (i + j) % 2 == 0 else [[a, b, d], [b, c, d]]
+    return uv, np.array(faces, np.int32)
+
+
+def _rotated(faces: np.ndarray, r1: int, r2: int) -> np.ndarray:
+    """The first triangles' vertex lists rotated by r1, the second ones' by r2."""
+    out = faces.copy()
+    out[0::2] = np.roll(faces[0::2], -r1, axis=1)
+    out[1::2] = np.roll(faces[1::2], -r2, axis=1)
+    return out
+
+
+def _interior_targets(uv: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Dyadic points of every edge off the grid's border, and every interior vertex."""
+    pairs = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    edges = np.unique(np.sort(pairs, axis=1), axis=0)
+    a, b = uv[edges[:, 0]], uv[edges[:, 1]]
+    on_border = ((a == b) & ((a == 0) | (a == GRID))).any(axis=1)
+    a, b = a[~on_border], b[~on_border]
+    points = [(1 - s) * a + s * b for s in EDGE_POINTS]
+    inner = uv[((uv > 0) & (uv < GRID)).all(axis=1)]
+    return np.concatenate([*points, inner])
+
+
+def _in_plane(uv: np.ndarray, plane, normal: float) -> np.ndarray:
+    """Points (u, v) of a plane of `PLANES` in 3D, `normal` along its normal axis."""
+    (ku, kv), kn, _ = plane
+    out = np.zeros((len(uv), 3))
+    out[:, ku], out[:, kv], out[:, kn] = uv[:, 0], uv[:, 1], normal
+    return out
+
+
+def _exact_edge_rays() -> tuple[Mesh, np.ndarray, np.ndarray]:
+    uv, faces = _grid()
+    targets = _interior_targets(uv, faces)
+    vertices, all_faces, o, d = [], [], [], []
+    for plane in PLANES:
+        level = plane[2]
+        for k, (r1, r2) in enumerate(ROTATIONS):
+            shift = np.array([COPY_STEP * k, 0.0])
+            all_faces.append(_rotated(faces, r1, r2) + len(uv) * len(vertices))
+            vertices.append(_in_plane(uv + shift, plane, level))
+            for tilt in EXACT_TILTS:
+                step = _in_plane(np.array([tilt]), plane, -1.0)
+                o.append(_in_plane(targets + shift, plane, level) - step)  # exact: dyadic
+                d.append(np.repeat(step, len(targets), axis=0))
+    mesh = Mesh(None, np.concatenate(vertices), np.concatenate(all_faces), MATTE)
+    return mesh, np.concatenate(o), np.concatenate(d)
+
+
+def exact_edges(mitsuba: bool = True) -> CaseRecord:
+    """Rays through exact points of interior edges and vertices of integer-vertex grids."""
+    mesh, o, d = _exact_edge_rays()
+
+    def score(t, prim):
+        return float((~np.isfinite(t) | (prim < 0)).sum())
+
+    figures = hit_figures([mesh], o, d, score, INTERSECT_MODES, mitsuba)
+    return CaseRecord(
+        "triangle-grid-exact-edges",
+        f"{GRID}x{GRID} grids of unit squares split along alternating diagonals, integer "
+        f"vertices, {len(ROTATIONS)} vertex orders each in the planes z = 0, x = -100, "
+        f"y = -100; {len(o)} rays along each normal and at dyadic tilts through k/4 points "
+        "of interior edges and through interior vertices",
+        "by construction: each ray crosses the closed grid away from its border (all "
+        "arithmetic exact, edge functions exactly 0 on the edge aimed at)",
+        "rays that miss",
+        f"rays of {len(o)}",
+        figures,
+        samples=len(o),
     )

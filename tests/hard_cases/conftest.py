@@ -13,7 +13,8 @@ from harness.hardcases.record import CaseRecord
 def case_id(case) -> str:
     """A readable pytest id for a registry entry: the family and its parameter."""
     func = getattr(case, "func", case)
-    args = "-".join(f"{a:g}" if isinstance(a, float) else str(a) for a in getattr(case, "args", ()))
+    values = [*getattr(case, "args", ()), *getattr(case, "keywords", {}).values()]
+    args = "-".join(f"{a:g}" if isinstance(a, float) else str(a) for a in values)
     return f"{func.__name__}-{args}" if args else func.__name__
 
 

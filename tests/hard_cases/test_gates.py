@@ -14,7 +14,7 @@ from harness.hardcases.record import COLUMNS, MITSUBA, TRACER
 
 
 def test_every_case_has_an_entry_in_every_column(records):
-    assert set(EXPECTED) == set(records)
+    assert list(EXPECTED) == list(records)  # the same cases, in table order
     for name, row in EXPECTED.items():
         assert tuple(row) == COLUMNS, name
         assert all(e.reason for e in row.values()), name
