@@ -5,7 +5,8 @@ One module per case family (`spheres`, `mirrors`, `self_shadow`, `closed_mesh`,
 returns a `CaseRecord` with the tracer's figure ("robust"), the tutorial
 algorithm's ("tutorial", and "tutorial-skip-self" / "robust-epsilon" where
 spawned rays matter) and Mitsuba's, on the same float32-exact rays.
-`registry.run_all` measures them all and `table` writes the JSON.
+`registry.run_all` measures them all, `table` writes the JSON, and
+`gates.check` holds every column of every case to its entry in `expected`.
 
 >>> from harness.hardcases import run_all  # doctest: +SKIP
 >>> run = run_all(mitsuba=False)  # doctest: +SKIP
