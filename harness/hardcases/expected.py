@@ -15,7 +15,8 @@ Where the entries come from, in order of preference:
   with no contraction into FMA (-ffp-contract=off in CMakeLists.txt), so the
   same count comes out on every run and machine; any change is a change of
   an algorithm, and is approved by editing the entry with its reason;
-- Mitsuba's column, measured with `MITSUBA_MEASURED` and gated exactly: a
+- Mitsuba's column, measured with `MITSUBA_MEASURED`: exactly where it is 0,
+  else within `MITSUBA_CPU_BAND` (its kernels depend on the host CPU); a
   different Mitsuba fails the gate as a whole until it is re-measured.
 
 No entry is ever widened to make a run pass.
@@ -46,10 +47,22 @@ def measured(value: float, why: str) -> Expect:
     return exactly(value, f"measured: {why}; {_DETERMINISTIC}")
 
 
+# Mitsuba's LLVM kernels and Embree's are chosen by the host CPU's instruction set, so
+# on another CPU a few of its rays may land otherwise (measured on one CPU only): its
+# nonzero figures hold within this relative band; where it is right on every ray (0),
+# it must stay so. The reference's column, never the tracer's.
+MITSUBA_CPU_BAND = 0.10
+
+
 def mitsuba(value: float, why: str = "right on every ray") -> Expect:
-    """A figure measured with Mitsuba `MITSUBA_MEASURED`, gated exactly."""
+    """A figure measured with Mitsuba `MITSUBA_MEASURED`: exactly 0, else within
+    `MITSUBA_CPU_BAND` of the measured value."""
     version, variant = MITSUBA_MEASURED
-    return exactly(value, f"Mitsuba {version} ({variant}) measured: {why}")
+    reason = f"Mitsuba {version} ({variant}) measured: {why}"
+    if value == 0:
+        return exactly(value, reason)
+    lo, hi = sorted((value * (1 - MITSUBA_CPU_BAND), value * (1 + MITSUBA_CPU_BAND)))
+    return Expect(float(lo), float(hi), f"{reason}; within {MITSUBA_CPU_BAND:.0%} (CPU kernels)")
 
 
 def closed(value: float, why: str) -> Expect:
