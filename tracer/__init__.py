@@ -13,7 +13,7 @@ from .faults import FAULTS
 from .image_io import write_image
 from .image_read import read_image
 from .intersect import Hits, bounce_query, intersect, shadow_query
-from .loader import FEATURES, load_scene, parse_scene
+from .loader import FEATURES, load_dict, load_scene, parse_scene
 from .numerics import NUMERICS
 from .plan import Plan, explain, make_plan
 from .render import DECISIONS, RenderResult, render
@@ -37,6 +37,7 @@ __all__ = [
     "bounce_query",
     "explain",
     "intersect",
+    "load_dict",
     "load_scene",
     "make_plan",
     "parse_scene",

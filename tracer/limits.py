@@ -73,3 +73,15 @@ MIN_VECTOR_LENGTH = 1e-100
 # offset scale; narrower, the image is no longer a view of distinct directions (and at
 # 5e-324 the tangent underflows to zero).
 MIN_FOV_DEGREES = 1e-3
+
+# ---- Mitsuba XML scenes (tracer.xml_tree, tracer.mitsuba_xml) ----
+# Elements of one XML scene with its includes: a shape with a BSDF and a transform takes
+# about 10, so MAX_OBJECTS of them fit with room; parsed nodes cost ~0.5 kB each (100 MB).
+MAX_XML_ELEMENTS = 200_000
+# Elements open inside one another: a scene needs 6 (scene, shape, twosided, blendbsdf,
+# bsdf, rgb); expat itself has no limit and each level costs a Python frame here.
+MAX_XML_DEPTH = 32
+# Files an <include> may open in all, and includes open inside one another: a real scene
+# splits into a handful; a cycle (a file including itself) stops at the depth.
+MAX_XML_INCLUDES = 256
+MAX_XML_INCLUDE_DEPTH = 8

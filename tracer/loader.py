@@ -40,18 +40,22 @@ checked from PLY headers and while an OBJ streams, before the data is held.
 | [[objects]]   | see `_OBJECT_KEYS`; every object names a `material` |    |
 |               | plane d      | abs(d) / abs(normal) <= 1e9 |         |
 |               | mesh file    | .obj/.ply in the scene's folder |     |
+|               | mesh transform | 4 rows of 4 numbers, affine, invertible | none |
 | [gate]        | ssim_min, delta_e_mean_max, delta_e_p99_max, bias_max, exposure, reason | |
 """
 
 from __future__ import annotations
 
 import difflib
+import json
 import math
 import tomllib
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from . import limits
 from .errors import SceneError
@@ -115,11 +119,14 @@ _OBJECT_KEYS = {
     "plane": ("type", "normal", "d", "material"),
     "cylinder": ("type", "axis", "center", "p0", "p1", "radius", "caps", "material"),
     "triangle": ("type", "vertices", "material"),
-    "mesh": ("type", "file", "material"),
+    "mesh": ("type", "file", "transform", "material"),
 }
 # Collinearity test for explicit triangles: twice the area against the squared
 # longest edge; below this the triangle has no usable normal in double precision.
 _DEGENERATE_TRIANGLE_RATIO = 1e-12
+# A mesh transform whose linear part has a smaller determinant flattens the mesh: every
+# triangle would be degenerate in double precision.
+_SINGULAR_TRANSFORM = 1e-300
 
 
 @dataclass
@@ -466,7 +473,31 @@ def _mesh(ctx: _Ctx, body: dict[str, Any], material: str) -> Mesh:
             raise fctx.fail(
                 f"{name}: the scene's meshes reach {count} {what}, beyond the limit {limit}"
             )
-    return Mesh(path, data.vertices, data.faces, material, data.dropped)
+    vertices = data.vertices
+    if "transform" in body:
+        vertices = _transformed(ctx.sub("transform"), body["transform"], vertices)
+    return Mesh(path, vertices, data.faces, material, data.dropped)
+
+
+def _transformed(ctx: _Ctx, value: Any, vertices: np.ndarray) -> np.ndarray:
+    """`vertices` through the affine 4x4 `value` (row-major, column vectors)."""
+    if not isinstance(value, list) or len(value) != 4:
+        raise ctx.fail(f"expected 4 rows of 4 numbers, got {_describe(value)}")
+    rows = []
+    for i, row in enumerate(value):
+        if not isinstance(row, list) or len(row) != 4:
+            raise ctx.sub(i).fail(f"expected a row of 4 numbers, got {_describe(row)}")
+        rows.append([_number(ctx.sub(i).sub(j), v) for j, v in enumerate(row)])
+    m = np.array(rows)
+    if not np.array_equal(m[3], [0.0, 0.0, 0.0, 1.0]):
+        raise ctx.sub(3).fail("expected the last row [0, 0, 0, 1] (an affine transform)")
+    det = np.linalg.det(m[:3, :3])
+    if not abs(det) > _SINGULAR_TRANSFORM:
+        raise ctx.fail(f"the transform flattens the mesh (determinant {det:g})")
+    out = vertices @ m[:3, :3].T + m[:3, 3]
+    if out.size and not np.abs(out).max() <= limits.MAX_COORDINATE:
+        raise ctx.fail(f"moves vertices beyond the coordinate limit {limits.MAX_COORDINATE:g}")
+    return out
 
 
 def _mesh_data(fctx: _Ctx, name: str, path: Path) -> MeshData:
@@ -567,8 +598,16 @@ def parse_scene(path: Path, source: bytes, allow_outside: bool = False) -> Scene
     Mesh files are read relative to `path`'s folder and must stay inside it
     unless `allow_outside`.
     """
+    return scene_from_tree(path, source, _parse_toml(path, source), allow_outside)
+
+
+def scene_from_tree(path: Path, source: bytes, doc: Any, allow_outside: bool = False) -> Scene:
+    """Validate a scene tree (what `tomllib` makes of a scene file) into a `Scene`.
+
+    `path` names the scene in errors and is the folder mesh files are read from;
+    `source` is the bytes that identify it for caches.
+    """
     ctx = _Ctx(path, allow_outside=allow_outside)
-    doc = _parse_toml(path, source)
     _check_keys(ctx, doc, _SECTIONS)
     for section in ("scene", "camera"):
         if section not in doc:
@@ -590,7 +629,8 @@ def parse_scene(path: Path, source: bytes, allow_outside: bool = False) -> Scene
 
 
 def load_scene(path: str | Path, allow_outside: bool = False) -> Scene:
-    """Read and validate a scene file (see `parse_scene` for `allow_outside`).
+    """Read and validate a scene file: TOML, or Mitsuba 3 XML (``.xml``, the subset of
+    docs/mitsuba-xml.md); see `parse_scene` for `allow_outside`.
 
     Examples
     --------
@@ -599,6 +639,10 @@ def load_scene(path: str | Path, allow_outside: bool = False) -> Scene:
     320
     """
     path = Path(path)
+    if path.suffix.lower() == ".xml":
+        from .xml_scene import load_xml_scene
+
+        return load_xml_scene(path, allow_outside)
     try:
         source = read_bounded(path, limits.MAX_SCENE_BYTES)
     except InputFileError as err:
@@ -606,3 +650,31 @@ def load_scene(path: str | Path, allow_outside: bool = False) -> Scene:
     except OSError as err:
         raise SceneError(path, "", f"cannot read: {err.strerror}") from None
     return parse_scene(path, source, allow_outside)
+
+
+def load_dict(
+    spec: dict[str, Any], path: str | Path = "<dict>", allow_outside: bool = False
+) -> Scene:
+    """Validate a scene given as a Python dictionary into a `Scene`.
+
+    `spec` is the scene format's tree, as `tomllib` reads a scene file (the
+    sections ``scene``, ``camera``, ...); or, when ``spec["type"] == "scene"``,
+    a Mitsuba scene dictionary in ``mi.load_dict``'s form, mapped as XML is
+    (docs/mitsuba-xml.md). Mesh files are read relative to `path`'s folder (the
+    working folder by default), and `path` names the scene in errors.
+
+    Examples
+    --------
+    >>> scene = load_dict({"scene": {"title": "t", "features": ["sphere"]}, ...})  # doctest: +SKIP
+    >>> scene = load_dict({"type": "scene", "sensor": {...}, ...})  # doctest: +SKIP
+    """
+    path = Path(path)
+    if isinstance(spec, dict) and spec.get("type") == "scene":
+        from .xml_scene import scene_from_mitsuba
+
+        return scene_from_mitsuba(spec, path, b"", allow_outside)
+    try:
+        source = json.dumps(spec, sort_keys=True, default=repr).encode()
+    except (TypeError, ValueError) as err:
+        raise SceneError(path, "", f"expected a tree of tables, lists and values: {err}") from None
+    return scene_from_tree(path, source, spec, allow_outside)
