@@ -41,6 +41,10 @@ DEFAULT_FILM = (768, 576)
 # Mitsuba's `path` max_depth -1 means unbounded; the model's depth is finite.
 UNBOUNDED_DEPTH = limits.MAX_DEPTH
 _DEFAULT_MATERIAL = "_mitsuba_default"
+_NO_BOX = (
+    "no rfilter: Mitsuba's default gaussian weighs samples across about 2 pixels; the model"
+    " box-filters each pixel (a slightly sharper image)"
+)
 
 
 @dataclass
@@ -139,6 +143,7 @@ class _Mapper:
     def film(self, sensor: dict, key: str) -> tuple[int, int]:
         films = mp.children(sensor, "film")
         if not films:
+            _warn(self.at(sensor, key), _NO_BOX + " (no film: Mitsuba's default hdrfilm)")
             return DEFAULT_FILM
         name, spec = films[0]
         at = self.at(spec, f"{key}.{name}")
@@ -162,11 +167,7 @@ class _Mapper:
                 raise at.fail(f"'{crop}': a cropped film is not in the subset")
         filters = mp.children(spec, "rfilter")
         if not filters:
-            _warn(
-                at,
-                "no rfilter: Mitsuba's default gaussian weighs samples across about"
-                " 2 pixels; the model box-filters each pixel (a slightly sharper image)",
-            )
+            _warn(at, _NO_BOX)
         for fname, f in filters:
             fat = self.at(f, f"{key}.{name}.{fname}")
             if f["type"] != "box":
