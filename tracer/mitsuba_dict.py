@@ -234,7 +234,7 @@ class _Mapper:
         mp.check_properties(spec, at, ("position", "to_world", "intensity"))
         m, _ = mp.matrix(spec, at, "to_world")
         position = np.asarray(mp.vec3(spec, at, "position", (0.0, 0.0, 0.0))) + m[:3, 3]
-        rgb = mp.rgb(spec, at, "intensity", 1.0)
+        rgb = mp.rgb(spec, at, "intensity", 1.0, emitted=True)
         scale = max(rgb) if max(rgb) > limits.MAX_LIGHT_COLOR else 1.0
         light = {
             "position": position.tolist(),

@@ -101,6 +101,10 @@ CATEGORY = {
         "integrator",
     ),
 }
+# Linear sRGB of an equal-energy spectrum of value 1, as Mitsuba's rgb variants turn an
+# emitter's one-number <spectrum> into a colour (measured from Mitsuba 3.9.1's point light;
+# tests/reference/test_xml_import.py checks it). A reflectance's stays a grey.
+EQUAL_ENERGY_RGB = (1.20479393, 0.948291, 0.90891606)
 # Property keys that every plugin may carry: its type, its id, and where it was written.
 _ALWAYS = ("type", "id", WHERE)
 
@@ -187,14 +191,21 @@ def vec3(spec: dict, at: Where, key: str, default: tuple[float, float, float]) -
     return out
 
 
-def rgb(spec: dict, at: Where, key: str, default: float) -> list[float]:
-    """An ``rgb`` or one-number ``spectrum`` value (or a bare number or 3 numbers)."""
+def rgb(spec: dict, at: Where, key: str, default: float, emitted: bool = False) -> list[float]:
+    """An ``rgb`` or one-number ``spectrum`` value (or a bare number or 3 numbers).
+
+    An `emitted` flat spectrum is Mitsuba's: an equal-energy spectrum's colour
+    (`EQUAL_ENERGY_RGB`) times the value; a reflectance's is a uniform grey.
+    """
     value = spec.get(key, {"type": "rgb", "value": [default] * 3})
     if is_plugin(value):
         if value["type"] not in ("rgb", "spectrum"):
             raise at.fail(
                 f"'{key}': a {value['type']} (a texture) is not in the subset; give an rgb value"
             )
+        if value["type"] == "spectrum":
+            flat = number(value, at, "value", 1.0)
+            return [flat * c for c in EQUAL_ENERGY_RGB] if emitted else [flat] * 3
         value = value.get("value")
     if isinstance(value, int | float) and not isinstance(value, bool):
         value = [value] * 3

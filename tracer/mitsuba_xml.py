@@ -4,9 +4,10 @@ The file is read within the scene bounds (a regular file of at most
 MAX_SCENE_BYTES with its includes, `tracer.xml_tree` for the XML itself), then
 ``<default>`` parameters are substituted for ``$name`` in attribute values,
 ``<include>`` files (inside the scene's folder unless `allow_outside`) are
-spliced in, property elements become values (``rgb`` and ``spectrum`` as
-``{"type": "rgb", "value": ...}``, ``point`` and ``vector`` as 3 floats,
-``transform`` as a `Transform`), and ``<ref id>`` stays ``{"type": "ref"}``
+spliced in, property elements become values (``rgb`` as ``{"type": "rgb",
+"value": [r, g, b]}``, a one-number ``spectrum`` as ``{"type": "spectrum",
+"value": v}``, ``point`` and ``vector`` as 3 floats, ``transform`` as a
+`Transform`), and ``<ref id>`` stays ``{"type": "ref"}``
 for `tracer.mitsuba_dict`, which maps the dictionary onto the scene model.
 Every plugin dictionary carries ``WHERE``: the file and line it came from and
 its tag, so an error names them.
@@ -200,7 +201,9 @@ def _colour(node: XmlNode, read: _Read) -> dict:
             "a sampled spectrum (wavelength:value pairs) is not in the subset;"
             " give an rgb value or one number",
         )
-    values = _numbers(node, text, (1, 3) if node.tag == "rgb" else (1,))
+    if node.tag == "spectrum":
+        return {"type": "spectrum", "value": _numbers(node, text, (1,))[0]}
+    values = _numbers(node, text, (1, 3))
     return {"type": "rgb", "value": values * 3 if len(values) == 1 else values}
 
 

@@ -13,6 +13,7 @@ import pytest
 import tracer
 from tests.hostile import SPECIAL_KINDS, guard, special_file
 from tracer import limits
+from tracer.mitsuba_plugins import EQUAL_ENERGY_RGB
 from tracer.mitsuba_shapes import DISK_EDGE_PIXELS
 
 HERE = Path(__file__).parent / "xml"
@@ -43,11 +44,10 @@ def test_a_hand_written_scene_maps_onto_the_model():
     assert (cam.fov, cam.width, cam.height) == (40.0, 64, 48)  # $res from its <default>
     assert scene.render.spp == 16 and scene.render.max_depth == 1  # path max_depth 2
     assert [light.position for light in scene.lights] == [(3, 5, -3), (-4, 3, -2)]
-    # intensity rgb, and a one-number spectrum as grey
-    assert [np.multiply(x.color, x.intensity).tolist() for x in scene.lights] == [
-        [40, 36, 30],
-        [12, 12, 12],
-    ]
+    # intensity rgb, and a one-number spectrum as Mitsuba's rgb variants colour it
+    assert np.multiply(scene.lights[0].color, scene.lights[0].intensity).tolist() == [40, 36, 30]
+    flat = np.multiply(scene.lights[1].color, scene.lights[1].intensity)
+    assert np.allclose(flat, np.multiply(12, EQUAL_ENERGY_RGB))
     sphere, *floor = scene.objects
     assert sphere.center == (0, 1, 0) and sphere.radius == 1
     assert scene.material_of(sphere).color == (0.8, 0.2, 0.2)
