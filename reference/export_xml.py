@@ -12,6 +12,11 @@ meshes that share a BSDF into one shape with an empty id, which `whitted_ref`
 refuses (it cannot name that shape's primitive kind). Every file is built in
 memory and checked first (none may be an input of the scene: its TOML or a
 mesh file), then written to a temporary name and moved into place.
+
+The XML embeds the source model (`tracer.embedded_model`: the scene's tree
+as JSON in one comment, with a digest of the rest of the file), and meshes
+are written in float64, so `tracer.load_scene` of the file gives back an
+equal scene while the file is as exported.
 """
 
 from __future__ import annotations
@@ -23,11 +28,13 @@ from pathlib import Path
 import mitsuba as mi
 import numpy as np
 
-from reference.convert import MeshData, scene_to_dict, whitted_dict
+from reference.convert import MeshData, scene_to_dict, shape_id, whitted_dict
 from reference.variant import choose_variant
 from tracer.atomic import write_bytes_atomic
+from tracer.embedded_model import with_model
 from tracer.outputs import check_output, scene_inputs
-from tracer.scene import Scene
+from tracer.scene import Mesh, Scene
+from tracer.scene_tree import scene_tree
 
 XML_VERSION = "3.0.0"
 # Stock `path` at max_depth 2 is direct light only: Mitsuba's depth counts one more.
@@ -89,18 +96,19 @@ def _plugin(parent: ET.Element, key: str, spec: dict, top: bool) -> None:
             _property(element, name, value, top=False)
 
 
-def ply_bytes(vertices: np.ndarray, faces: np.ndarray) -> bytes:
-    """A binary little-endian PLY (float xyz, int vertex_indices)."""
+def ply_bytes(vertices: np.ndarray, faces: np.ndarray, double: bool = False) -> bytes:
+    """A binary little-endian PLY (float xyz, or `double`; int vertex_indices)."""
+    kind, dtype = ("double", "<f8") if double else ("float", "<f4")
     header = (
         "ply\nformat binary_little_endian 1.0\n"
         f"element vertex {len(vertices)}\n"
-        "property float x\nproperty float y\nproperty float z\n"
+        f"property {kind} x\nproperty {kind} y\nproperty {kind} z\n"
         f"element face {len(faces)}\n"
         "property list uchar int vertex_indices\nend_header\n"
     )
     rows = np.zeros(len(faces), dtype=[("n", "u1"), ("v", "<i4", (3,))])
     rows["n"], rows["v"] = 3, faces
-    body = np.ascontiguousarray(vertices, dtype="<f4").tobytes() + rows.tobytes()
+    body = np.ascontiguousarray(vertices, dtype=dtype).tobytes() + rows.tobytes()
     return header.encode("ascii") + body
 
 
@@ -119,9 +127,18 @@ def export_files(
     path = Path(path)
     files: dict[Path, bytes] = {}  # every file, built before any is written
 
+    meshes = {shape_id(i, o.kind): i for i, o in enumerate(scene.objects) if isinstance(o, Mesh)}
+    mesh_files: dict[int, str] = {}
+
     def ply_shape(data: MeshData, bsdf: dict) -> dict:
         name = f"{path.stem}_{data.shape_id}.ply"
-        files[path.parent / name] = ply_bytes(data.vertices, data.faces)
+        index = meshes.get(data.shape_id)
+        if index is None:
+            files[path.parent / name] = ply_bytes(data.vertices, data.faces)
+        else:  # float64, so that the embedded model reads back the scene's own vertices
+            mesh_files[index] = name
+            obj = scene.objects[index]
+            files[path.parent / name] = ply_bytes(obj.vertices, obj.faces, double=True)
         return {"type": "ply", "filename": name, "face_normals": True, "bsdf": bsdf}
 
     spp = int(spp or scene.render.spp)
@@ -148,7 +165,8 @@ def export_files(
         if key != "type":
             _property(root, key, value, top=True)
     ET.indent(root)
-    files[path] = ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
+    body = ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
+    files[path] = with_model(body, scene_tree(scene, mesh_files))
     return files
 
 

@@ -41,6 +41,8 @@ DEFAULT_FILM = (768, 576)
 # Mitsuba's `path` max_depth -1 means unbounded; the model's depth is finite.
 UNBOUNDED_DEPTH = limits.MAX_DEPTH
 _DEFAULT_MATERIAL = "_mitsuba_default"
+# Scene properties that change no image of the model (how Embree intersects).
+_SCENE_PROPERTIES = ("embree_use_robust_intersections",)
 _NO_BOX = (
     "no rfilter: Mitsuba's default gaussian weighs samples across about 2 pixels; the model"
     " box-filters each pixel (a slightly sharper image)"
@@ -337,7 +339,7 @@ def scene_tree(spec: dict, file: Path) -> Mapped:
         elif tag != "bsdf":  # named BSDFs are read where a shape refers to them
             raise mp.refuse(mapper.at(value, key))
     for key, value in spec.items():
-        if key not in ("type", WHERE) and not mp.is_plugin(value):
+        if key not in ("type", WHERE, *_SCENE_PROPERTIES) and not mp.is_plugin(value):
             raise mp.where(spec, key, file, "scene").fail(f"property '{key}' is not in the subset")
     if mapper.vertex_normals:
         at = mapper.vertex_normals[0]

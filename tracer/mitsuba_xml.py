@@ -44,6 +44,17 @@ PLUGIN_TAGS = (
     "phase",
     "volume",
 )
+_PROPERTY_TAGS = (
+    "float",
+    "integer",
+    "boolean",
+    "string",
+    "point",
+    "vector",
+    "rgb",
+    "spectrum",
+    "transform",
+)
 _PARAMETER = re.compile(r"\$([A-Za-z_][A-Za-z0-9_]*)")
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 _INTEGER = re.compile(r"[+-]?[0-9]{1,18}")
@@ -288,6 +299,8 @@ def _scene_children(root: XmlNode, read: _Read, depth: int) -> list[tuple[str, A
             read.unnamed += 1
             key = _attr(node, read, "id", f"_unnamed_{read.unnamed:04d}")
             out.append((key, _plugin(node, read)))
+        elif node.tag in _PROPERTY_TAGS:  # a scene property, such as Embree's options
+            out.append((_attr(node, read, "name"), _property(node, read)))
         else:
             raise _fail(
                 node, "not allowed directly in <scene> (expected a plugin, <default> or <include>)"
@@ -315,6 +328,6 @@ def read_mitsuba_xml(
     spec: dict[str, Any] = {"type": "scene"}
     for key, value in _scene_children(root, read, 0):
         if key in spec:
-            raise value[WHERE].fail(f"id '{key}' is used twice")
+            raise SceneError(path, "", f"id or property '{key}' is used twice")
         spec[key] = value
     return MitsubaXml(spec, tuple(read.sources))
