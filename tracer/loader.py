@@ -628,21 +628,28 @@ def scene_from_tree(path: Path, source: bytes, doc: Any, allow_outside: bool = F
     return Scene(path, source, info, camera, render, materials, lights, objects, gate)
 
 
-def load_scene(path: str | Path, allow_outside: bool = False) -> Scene:
+def load_scene(
+    path: str | Path, allow_outside: bool = False, parameters: dict[str, str] | None = None
+) -> Scene:
     """Read and validate a scene file: TOML, or Mitsuba 3 XML (``.xml``, the subset of
-    docs/mitsuba-xml.md); see `parse_scene` for `allow_outside`.
+    docs/mitsuba-xml.md); see `parse_scene` for `allow_outside`. `parameters` give an
+    XML scene's ``$name`` values (Mitsuba's ``-D name=value``); a TOML scene has none.
 
     Examples
     --------
     >>> scene = load_scene("scenes/sphere-one-light.toml")  # doctest: +SKIP
     >>> scene.camera.width
     320
+    >>> scene = load_scene("scene.xml", parameters={"spp": "4"})  # doctest: +SKIP
     """
     path = Path(path)
     if path.suffix.lower() == ".xml":
         from .xml_scene import load_xml_scene
 
-        return load_xml_scene(path, allow_outside)
+        return load_xml_scene(path, allow_outside, parameters)
+    if parameters:
+        names = ", ".join(sorted(parameters))
+        raise SceneError(path, "", f"parameters ({names}) apply only to Mitsuba XML scenes")
     try:
         source = read_bounded(path, limits.MAX_SCENE_BYTES)
     except InputFileError as err:

@@ -223,7 +223,15 @@ class _Mapper:
             mp.check_properties(
                 spec,
                 at,
-                ("max_depth", "falloff", "background", "shape_kinds", "light_count", "aovs"),
+                (
+                    "max_depth",
+                    "falloff",
+                    "background",
+                    "shape_kinds",
+                    "light_count",
+                    "aovs",
+                    "masks",
+                ),
             )
             depth = mp.integer(spec, at, "max_depth", 4)
         self.out.tree.setdefault("render", {})["max_depth"] = depth

@@ -94,6 +94,7 @@ class _Read:
     sources: list[tuple[Path, bytes]] = field(default_factory=list)
     count: XmlCount = field(default_factory=XmlCount)
     unnamed: int = 0
+    used: set[str] = field(default_factory=set)  # parameters some ``$name`` spelled
 
 
 def _fail(node: XmlNode, message: str) -> SceneError:
@@ -113,6 +114,7 @@ def _substitute(node: XmlNode, read: _Read, text: str) -> str:
     def value(match: re.Match) -> str:
         if match.group(1) not in read.params:
             raise _fail(node, f"${match.group(1)} has no <default> and no value given")
+        read.used.add(match.group(1))
         return read.params[match.group(1)]
 
     return _PARAMETER.sub(value, text)
@@ -319,7 +321,8 @@ class MitsubaXml:
 def read_mitsuba_xml(
     path: Path, allow_outside: bool = False, params: dict[str, str] | None = None
 ) -> MitsubaXml:
-    """Read the Mitsuba XML scene at `path` (its includes, defaults and `params`)."""
+    """Read the Mitsuba XML scene at `path` (its includes, defaults and `params`); as
+    Mitsuba, a name in `params` that no ``$name`` of the files uses is refused."""
     read = _Read(path.parent.resolve(), allow_outside, dict(params or {}))
     root = _read_file(path, read)
     version = _attr(root, read, "version", "")
@@ -330,4 +333,8 @@ def read_mitsuba_xml(
         if key in spec:
             raise SceneError(path, "", f"id or property '{key}' is used twice")
         spec[key] = value
+    unused = sorted(set(params or {}) - read.used)
+    if unused:  # as Mitsuba's own parser: a value given for nothing is a mistake
+        names = ", ".join(f"${name}" for name in unused)
+        raise SceneError(path, "", f"parameters given but not used in the file: {names}")
     return MitsubaXml(spec, tuple(read.sources))

@@ -157,7 +157,11 @@ class SceneInfo:
 
 @dataclass(frozen=True, eq=False)
 class Scene:
-    """A whole, validated scene. `path` and `source` identify it for caches."""
+    """A whole, validated scene. `path`, `source` and `parameters` identify it for caches.
+
+    `parameters` are the ``$name`` values a caller gave a Mitsuba XML scene
+    (``-D name=value``), sorted; a reference render passes them to Mitsuba again.
+    """
 
     path: Path
     source: bytes
@@ -168,6 +172,7 @@ class Scene:
     lights: tuple[PointLight, ...]
     objects: tuple[SceneObject, ...]
     gate: Gate = Gate()
+    parameters: tuple[tuple[str, str], ...] = ()
 
     def material_of(self, obj: SceneObject) -> Material:
         return self.materials[obj.material]

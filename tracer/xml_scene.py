@@ -11,6 +11,7 @@ back an equal scene.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 from typing import Any
@@ -35,9 +36,12 @@ def _located(err: SceneError, mapped: Mapped) -> SceneError:
     return at.fail(f"{err.key}: {err.message}")
 
 
-def _source(sources: tuple[tuple[Path, bytes], ...]) -> bytes:
-    """Every file read, named and sized, so a cache key covers the includes too."""
-    return b"".join(f"{p.name}:{len(d)}:".encode() + d for p, d in sources)
+def _source(sources: tuple[tuple[Path, bytes], ...], parameters: dict[str, str]) -> bytes:
+    """Every file read, named and sized, and the caller's parameters, so a cache key
+    covers the includes and ``-D`` values too."""
+    files = b"".join(f"{p.name}:{len(d)}:".encode() + d for p, d in sources)
+    given = json.dumps(sorted(parameters.items())).encode()
+    return files + f"parameters:{len(given)}:".encode() + given if parameters else files
 
 
 def scene_from_mitsuba(
@@ -53,10 +57,23 @@ def scene_from_mitsuba(
         raise _located(err, mapped) from None
 
 
-def load_xml_scene(path: Path, allow_outside: bool = False) -> Scene:
-    """Read and validate the Mitsuba 3 XML scene at `path`."""
-    read = read_mitsuba_xml(path, allow_outside)
+def xml_source(path: Path, parameters: dict[str, str]) -> bytes:
+    """The `source` a scene loaded from `path` with `parameters` gets: its files as they
+    are now, read again (a reference render checks that they have not changed)."""
+    return _source(read_mitsuba_xml(path, True, parameters).sources, parameters)
+
+
+def load_xml_scene(
+    path: Path, allow_outside: bool = False, parameters: dict[str, str] | None = None
+) -> Scene:
+    """Read and validate the Mitsuba 3 XML scene at `path`; `parameters` give ``$name``
+    values, as Mitsuba's ``-D name=value`` (they win over the file's ``<default>``)."""
+    parameters = dict(parameters or {})
+    read = read_mitsuba_xml(path, allow_outside, parameters)
+    source = _source(read.sources, parameters)
     tree = embedded_tree(read.sources[0][1])
     if tree is not None:
-        return scene_from_tree(path, _source(read.sources), tree, allow_outside)
-    return scene_from_mitsuba(read.spec, path, _source(read.sources), allow_outside)
+        scene = scene_from_tree(path, source, tree, allow_outside)
+    else:
+        scene = scene_from_mitsuba(read.spec, path, source, allow_outside)
+    return dataclasses.replace(scene, parameters=tuple(sorted(parameters.items())))

@@ -65,3 +65,15 @@ def test_mitsuba_places_the_same_shapes(path):
         lo, hi = np.minimum(lo, points.min(0)), np.maximum(hi, points.max(0))
     box = theirs.bbox()
     assert np.allclose(np.reshape([box.min, box.max], (2, 3)), [lo, hi], atol=1e-3)
+
+
+def test_mitsuba_and_the_import_take_the_same_parameters():
+    path = Path(__file__).parents[1] / "tracer" / "xml" / "docs-style-first.xml"
+    given = {"res": "24", "spp": "4"}
+    choose_variant()
+    ours = tracer.load_scene(path, parameters=given)
+    theirs = mi.load_file(str(path), optimize=False, **given)
+    assert list(theirs.sensors()[0].film().size()) == [ours.camera.width, ours.camera.height]
+    assert theirs.sensors()[0].sampler().sample_count() == ours.render.spp == 4
+    with pytest.raises(RuntimeError, match="unused"):
+        mi.load_file(str(path), optimize=False, speed="2")  # as the import refuses it

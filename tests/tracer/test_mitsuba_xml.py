@@ -314,3 +314,37 @@ def test_load_dict_takes_mitsubas_dict_form():
     spec["ball"]["type"] = "cube"
     with pytest.raises(tracer.SceneError, match=r"<dict>: ball: shape 'cube'"):
         tracer.load_dict(spec)
+
+
+def test_parameters_win_over_defaults_as_mitsubas_d():
+    first = HERE / "docs-style-first.xml"
+    scene = tracer.load_scene(first, parameters={"res": "20", "spp": "9"})
+    assert (scene.camera.width, scene.camera.height, scene.render.spp) == (20, 20, 9)
+    assert scene.parameters == (("res", "20"), ("spp", "9"))
+    plain = tracer.load_scene(first)
+    assert (plain.camera.width, plain.render.spp, plain.parameters) == (48, 16, ())
+    assert plain.source != scene.source  # the parameters are in the cache's record
+
+
+def test_a_parameter_no_name_uses_is_refused_as_mitsuba_does():
+    with pytest.raises(tracer.SceneError, match=r"not used in the file: \$speed") as err:
+        tracer.load_scene(HERE / "docs-style-first.xml", parameters={"speed": "2"})
+    assert "docs-style-first.xml" in str(err.value)
+
+
+def test_a_toml_scene_refuses_parameters():
+    with pytest.raises(tracer.SceneError, match="apply only to Mitsuba XML scenes"):
+        tracer.load_scene(HERE / "sphere-floor.toml", parameters={"res": "8"})
+
+
+def test_docs_style_files_map_onto_the_model():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        refs = tracer.load_scene(HERE / "docs-style-refs.xml")
+    kinds = sorted(o.kind for o in refs.objects)
+    assert kinds == ["sphere", "triangle", "triangle"]
+    mats = {refs.material_of(o).reflectivity for o in refs.objects}
+    assert mats == {0.0, 1.0}
+    assert any(refs.material_of(o).two_sided for o in refs.objects)
+    first = tracer.load_scene(HERE / "docs-style-first.xml")
+    assert sorted(o.kind for o in first.objects) == ["mesh", "sphere"]
