@@ -1,9 +1,11 @@
 """A cache of reference renders on disk, outside git, safe for parallel workers.
 
 An entry is one `.npz` file named by a sha256 key over everything that changes
-a reference image: the scene file's bytes, every mesh file's bytes, the scene
-model as loaded (so a loader default change is a miss too), spp, seed, sampler,
-the Mitsuba version and variant, and `REFERENCE_CODE_VERSION`, a hash of this
+a reference image: the scene file's bytes (an XML scene's `source` holds its
+includes and ``-D`` parameters too), whether the file itself is rendered
+(`reference.file_scene`) or the model, every mesh file's bytes, the scene model
+as loaded (so a loader default change is a miss too), spp, seed, sampler, the
+Mitsuba version and variant, and `REFERENCE_CODE_VERSION`, a hash of this
 package's own source. Entries are written to a temporary file in the cache
 folder and moved into place with `os.replace`, so a reader sees a whole entry or
 none; two workers racing on one key both write the same image and either wins.
@@ -30,6 +32,7 @@ from pathlib import Path
 import mitsuba as mi
 import numpy as np
 
+from reference.file_scene import is_file_scene
 from reference.render import ReferenceRender, render_reference
 from reference.variant import choose_variant
 from tracer.atomic import atomic_path, check_writable
@@ -89,6 +92,7 @@ def cache_key(scene: Scene, spp: int, seed: int, sampler: str, variant: str) -> 
 
     add("format", str(ENTRY_FORMAT).encode())
     add("scene", scene.source)
+    add("rendered", b"file" if is_file_scene(scene) else b"model")
     for mesh in (o for o in scene.objects if isinstance(o, Mesh)):
         add("mesh", _mesh_bytes(scene, mesh))
     add("model", _model_text(scene).encode())

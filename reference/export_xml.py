@@ -2,16 +2,18 @@
 
 Triangles and meshes are written as binary PLY files beside the XML and loaded
 with the `ply` plugin with `face_normals = true` (without it Mitsuba would
-compute smooth vertex normals, which the model does not have). Where stock
-Mitsuba computes the model exactly (no reflection, inverse-square falloff) the
-integrator is `path` with `max_depth = 2`, so the file renders in plain
-Mitsuba; otherwise it names the project's Python plugin `whitted_ref`, which
-must be registered (`reference.integrator.register()`) before loading. Load
-it with ``mi.load_file(path, optimize=False)``: the default optimisation merges
-meshes that share a BSDF into one shape with an empty id, which `whitted_ref`
-refuses (it cannot name that shape's primitive kind). Every file is built in
-memory and checked first (none may be an input of the scene: its TOML or a
-mesh file), then written to a temporary name and moved into place.
+compute smooth vertex normals, which the model does not have). The file renders
+to a plain RGB image in stock Mitsuba (``mitsuba scene.xml``, or
+``mi.load_file`` + ``mi.render``): its integrator is Mitsuba's own `path`.
+That is exact where the model has no reflection, inverse-square falloff and a
+black background (`max_depth = 2`: direct light only); otherwise
+`stock_differences` says what differs, in a comment of the file and, from
+`tracer export`, on the terminal. `integrator="whitted_ref"` writes the
+project's Python plugin instead (exact everywhere; `masks = false`, so the
+image is RGB only), which must be registered (`reference.integrator.register()`)
+before ``mi.load_file``. Every file is built in memory and checked first (none
+may be an input of the scene: its TOML or a mesh file), then written to a
+temporary name and moved into place.
 
 The XML embeds the source model (`tracer.embedded_model`: the scene's tree
 as JSON in one comment, with a digest of the rest of the file), and meshes
@@ -28,7 +30,13 @@ from pathlib import Path
 import mitsuba as mi
 import numpy as np
 
-from reference.convert import MeshData, scene_to_dict, shape_id, whitted_dict
+from reference.convert import (
+    WHITTED_INTEGRATOR,
+    MeshData,
+    scene_to_dict,
+    shape_id,
+    whitted_dict,
+)
 from reference.variant import choose_variant
 from tracer.atomic import write_bytes_atomic
 from tracer.embedded_model import with_model
@@ -38,7 +46,9 @@ from tracer.scene_tree import scene_tree
 
 XML_VERSION = "3.0.0"
 # Stock `path` at max_depth 2 is direct light only: Mitsuba's depth counts one more.
-STOCK_PATH = {"type": "path", "max_depth": 2}
+STOCK_DIRECT_DEPTH = 2
+# The integrators an exported file may name: stock Mitsuba's, or the project's plugin.
+INTEGRATORS = ("path", WHITTED_INTEGRATOR)
 _TAG = {
     "perspective": "sensor",
     "hdrfilm": "film",
@@ -112,15 +122,60 @@ def ply_bytes(vertices: np.ndarray, faces: np.ndarray, double: bool = False) -> 
     return header.encode("ascii") + body
 
 
-def exported_integrator(scene: Scene) -> dict:
-    """Stock `path` (max_depth 2) where it computes the model, else `whitted_ref`."""
-    if scene.has_reflection or scene.render.falloff != "inverse-square":
-        return whitted_dict(scene)
-    return STOCK_PATH
+def _reflects(scene: Scene) -> bool:
+    """Whether a path of the model follows a mirror ray (max_depth 1 stops at the first hit)."""
+    return scene.has_reflection and scene.render.max_depth > 1
+
+
+def stock_differences(scene: Scene) -> list[str]:
+    """What stock Mitsuba's `path` computes otherwise than the model for `scene` (none: exact)."""
+    out = []
+    if _reflects(scene):
+        out.append(
+            "path adds diffuse interreflection (light bounced off one surface onto another),"
+            " which the model leaves out, and samples mirrors, blends and bounces at random"
+            " (noise the model has not)"
+        )
+    if scene.render.falloff != "inverse-square":
+        out.append("point lights fall off as 1/r^2; the scene's falloff is 'none'")
+    if any(scene.render.background):
+        rgb = ", ".join(f"{v:g}" for v in scene.render.background)
+        out.append(f"rays that miss are black; the scene's background is ({rgb})")
+    return out
+
+
+def exported_integrator(scene: Scene, integrator: str = "path") -> dict:
+    """Stock `path` (direct light only without reflection), or `whitted_ref` without masks."""
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator must be one of {INTEGRATORS}, not {integrator!r}")
+    if integrator == WHITTED_INTEGRATOR:
+        return dict(whitted_dict(scene), masks=False)
+    # Mitsuba's max_depth counts one more than the surfaces a path hits.
+    depth = scene.render.max_depth + 1 if _reflects(scene) else STOCK_DIRECT_DEPTH
+    return {"type": "path", "max_depth": depth}
+
+
+def _integrator_comment(scene: Scene, integrator: str) -> str:
+    if integrator == WHITTED_INTEGRATOR:
+        return (
+            " whitted_ref is the project's Python integrator plugin (the model exactly, RGB"
+            " only: masks=false): call reference.integrator.register() before mi.load_file;"
+            " the mitsuba command cannot load it "
+        )
+    differences = stock_differences(scene)
+    if not differences:
+        return (
+            " stock path at max_depth 2 (direct light) computes the model exactly here: no"
+            " reflection, inverse-square falloff, black background "
+        )
+    return (
+        f" NOT the model: stock path differs from it here: {'; '.join(differences)}."
+        " The integrator option of tracer export, whitted_ref, writes the project's exact one "
+    )
 
 
 def export_files(
-    scene: Scene, path: str | os.PathLike, spp: int | None = None
+    scene: Scene, path: str | os.PathLike, spp: int | None = None, integrator: str = "path"
 ) -> dict[Path, bytes]:
     """The files `export_xml` writes: each PLY file, then the XML at `path` last (it names them)."""
     choose_variant(mi.variant())
@@ -142,25 +197,12 @@ def export_files(
         return {"type": "ply", "filename": name, "face_normals": True, "bsdf": bsdf}
 
     spp = int(spp or scene.render.spp)
-    integrator = exported_integrator(scene)
-    spec = scene_to_dict(scene, spp, integrator=integrator, mesh_builder=ply_shape)
+    spec = scene_to_dict(
+        scene, spp, integrator=exported_integrator(scene, integrator), mesh_builder=ply_shape
+    )
     root = ET.Element("scene", version=XML_VERSION)
     root.append(ET.Comment(f" {scene.info.title} (exported from {scene.path.name}) "))
-    if integrator is not STOCK_PATH:
-        root.append(
-            ET.Comment(
-                " whitted_ref is the project's Python integrator plugin: call "
-                "reference.integrator.register() before mi.load_file, and load "
-                "with optimize=False (merged meshes lose their ids) "
-            )
-        )
-    else:
-        root.append(
-            ET.Comment(
-                " stock path at max_depth 2 computes the model here (no reflection); "
-                "the references use the Python Whitted integrator plugin whitted_ref "
-            )
-        )
+    root.append(ET.Comment(_integrator_comment(scene, integrator)))
     for key, value in spec.items():
         if key != "type":
             _property(root, key, value, top=True)
@@ -171,7 +213,11 @@ def export_files(
 
 
 def export_xml(
-    scene: Scene, path: str | os.PathLike, spp: int | None = None, option: str | None = None
+    scene: Scene,
+    path: str | os.PathLike,
+    spp: int | None = None,
+    option: str | None = None,
+    integrator: str = "path",
 ) -> Path:
     """Write `scene` as Mitsuba XML to `path`, meshes as PLY files beside it.
 
@@ -185,6 +231,9 @@ def export_xml(
         Samples per pixel in the sampler; default `scene.render.spp`.
     option
         The command-line option that named `path`, for error messages.
+    integrator
+        `path` (stock Mitsuba; `stock_differences` says where it is not the
+        model) or `whitted_ref` (the project's plugin, without mask channels).
 
     Returns
     -------
@@ -195,7 +244,7 @@ def export_xml(
     --------
     >>> mi.load_file(str(export_xml(scene, "scene.xml")), optimize=False)  # doctest: +SKIP
     """
-    files = export_files(scene, path, spp)
+    files = export_files(scene, path, spp, integrator)
     inputs = scene_inputs(scene)
     for target in files:
         check_output(target, inputs, option)

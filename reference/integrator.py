@@ -13,12 +13,15 @@ only on the sampler's pixel positions.
 | `background`  | string | miss radiance "r,g,b"                                | "0,0,0"          |
 | `shape_kinds` | string | "shape_id=kind_code,..." (`reference.convert`)       | ""               |
 | `light_count` | int    | number of point lights; emitters are ordered by id   | 0                |
+| `masks`       | bool   | output the mask channels below (false: RGB only)     | true             |
 
 Mask channels (AOVs, box-filtered like the image, one value per sample):
 `kind_<name>` for each of `tracer.scene.PRIMITIVE_KINDS` (1 where the camera
 ray's first hit is of that kind), `shadow_<i>` per light (1 where, at a
 front-side first hit facing the light, light i is occluded) and `reflected`
-(1 where the path followed a reflected ray).
+(1 where the path followed a reflected ray). With `masks = false` there are
+none, so the film holds a plain RGB image (what `mi.util.write_bitmap` and the
+`mitsuba` command write) and shapes need no `shape_kinds` entry.
 
 Mitsuba facts this relies on: a BSDF's `eval` includes the cosine, so
 ``eval * I / r^2`` is the model's ``(1-k) color I cos / (pi r^2)``; one-sided
@@ -77,6 +80,7 @@ def _make_class() -> type:
             self.background = _parse_rgb(str(props.get("background", "0,0,0")))
             self.kinds = _parse_kinds(str(props.get("shape_kinds", "")))
             self.light_count = int(props.get("light_count", 0))
+            self.masks = bool(props.get("masks", True))
             if self.falloff not in ("inverse-square", "none"):
                 raise ValueError(f"falloff must be inverse-square or none, not {self.falloff!r}")
             if not 0 <= self.light_count <= MAX_LIGHTS:
@@ -86,7 +90,7 @@ def _make_class() -> type:
             self._prepared = None
 
         def aov_names(self):
-            return mask_channel_names(self.light_count)
+            return mask_channel_names(self.light_count) if self.masks else []
 
         def to_string(self):
             return f"WhittedIntegrator[max_depth={self.max_depth}, falloff={self.falloff}]"
@@ -114,7 +118,7 @@ def _make_class() -> type:
             if len(emitters) != self.light_count:
                 raise ValueError(f"scene has {len(emitters)} emitters, expected {self.light_count}")
             missing = [s.id() for s in shapes if s.id() not in self.kinds]
-            if missing:
+            if missing and self.masks:
                 hint = ""
                 if "" in missing:
                     hint = (
@@ -129,12 +133,12 @@ def _make_class() -> type:
 
         def _kind_table(self, shapes):
             if not dr.is_jit_v(mi.Float):
-                return dict(self.kinds)
+                return {s.id(): self.kinds.get(s.id(), NO_KIND) for s in shapes}
             # A JIT ShapePtr is the shape's registry id: index a table by it.
             rids = [int(dr.reinterpret_array(mi.UInt32, mi.ShapePtr(s))[0]) for s in shapes]
             values = [NO_KIND] * (max(rids, default=0) + 1)
             for rid, shape in zip(rids, shapes, strict=True):
-                values[rid] = self.kinds[shape.id()]
+                values[rid] = self.kinds.get(shape.id(), NO_KIND)
             return mi.UInt32(values)
 
         def _kind_of(self, si, table, hit):
@@ -227,7 +231,7 @@ def _make_class() -> type:
             masks = [mi.Float(kind == KIND_CODE[name]) for name in PRIMITIVE_KINDS]
             masks += [mi.Float((shadowed >> i) & 1) for i in range(self.light_count)]
             masks.append(mi.Float(reflected))
-            return radiance, mi.Bool(True), masks
+            return radiance, mi.Bool(True), masks if self.masks else []
 
     return WhittedIntegrator
 

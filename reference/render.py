@@ -34,6 +34,7 @@ import mitsuba as mi
 import numpy as np
 
 from reference.convert import load_scene_dict, scene_to_dict
+from reference.file_scene import file_scene, is_file_scene, sampler_kind
 from reference.integrator import mask_channel_names, register
 from reference.variant import choose_variant
 from tracer.render import RenderTimeout
@@ -224,6 +225,18 @@ def _masks(channels: np.ndarray, light_count: int) -> tuple[np.ndarray, np.ndarr
     return kinds, shadowed, channels[..., -1] > MASK_THRESHOLD
 
 
+def _mitsuba_scene(scene: Scene, spp: int, seed: int, sampler: str) -> tuple[object, int]:
+    """The Mitsuba scene to render and its samples per pass: a scene read from a Mitsuba
+    XML file is that file as Mitsuba reads it (`reference.file_scene`), with its own
+    sampler kind; any other is the model converted (`reference.convert`)."""
+    pixels = scene.camera.width * scene.camera.height
+    if is_file_scene(scene):
+        mi_scene = file_scene(scene)
+        return mi_scene, pass_spp(spp, pixels, sampler_kind(mi_scene))
+    per_pass = pass_spp(spp, pixels, sampler)
+    return load_scene_dict(scene_to_dict(scene, per_pass, seed, sampler)), per_pass
+
+
 def render_reference(
     scene: Scene,
     spp: int | None = None,
@@ -233,6 +246,9 @@ def render_reference(
     timeout: float | None = None,
 ) -> ReferenceRender:
     """Render `scene` with Mitsuba's Whitted integrator; image and masks.
+
+    A scene read from a Mitsuba XML file is rendered from that file, as Mitsuba
+    reads it (`reference.file_scene`; `sampler` is then the file's own).
 
     Parameters
     ----------
@@ -260,17 +276,17 @@ def render_reference(
     variant = choose_variant(variant)
     register()
     spp = int(spp or scene.render.spp)
-    cam = scene.camera
-    per_pass = pass_spp(spp, cam.width * cam.height, sampler)
-    mi_scene = load_scene_dict(scene_to_dict(scene, per_pass, seed, sampler))
+    mi_scene, per_pass = _mitsuba_scene(scene, spp, seed, sampler)
     timed = _on_worker(
         lambda stop: _timed_passes(mi_scene, seed, spp // per_pass, per_pass, stop),
         deadline,
     )
     mean = timed["mean"]
-    channels = mean[..., 3:]
-    if channels.shape[-1] != len(mask_channel_names(len(scene.lights))):
-        raise RuntimeError(f"expected mask channels, got {mean.shape[-1]} channels in all")
+    masks = len(mask_channel_names(len(scene.lights)))
+    colour = mean.shape[-1] - masks
+    if colour not in (3, 4):  # RGB, or RGBA from a film with an alpha channel
+        raise RuntimeError(f"expected RGB and {masks} mask channels, got {mean.shape[-1]}")
+    channels = mean[..., colour:]
     kinds, shadowed, reflected = _masks(channels, len(scene.lights))
     return ReferenceRender(
         image=mean[..., :3].astype(np.float32),

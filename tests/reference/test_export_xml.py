@@ -72,25 +72,34 @@ def test_round_trip_without_reflection_uses_stock_path(tmp_path, variant):
     np.testing.assert_allclose(image, render_reference(scene).image, atol=ROUND_TRIP_ATOL)
 
 
-def test_round_trip_with_reflection_uses_the_whitted_plugin(tmp_path, variant):
+def test_the_whitted_option_renders_the_reference_image_without_masks(tmp_path, variant):
     scene = make_scene(_objects("mirror"), LIGHT, MATERIALS, spp=4, background=(0.1, 0.2, 0.3))
-    path = export_xml(scene, tmp_path / "scene.xml")
-    assert ET.parse(path).getroot().find("integrator").get("type") == "whitted_ref"
-    assert "Python" in path.read_text()
+    path = export_xml(scene, tmp_path / "scene.xml", integrator="whitted_ref")
+    integrator = ET.parse(path).getroot().find("integrator")
+    assert integrator.get("type") == "whitted_ref"
+    assert integrator.find("boolean[@name='masks']").get("value") == "false"
+    assert "register()" in path.read_text()
     register()
     mine = render_reference(scene)
-    image = _load_and_render(path)
+    image = np.array(mi.render(mi.load_file(str(path), optimize=False)))
+    assert image.shape[-1] == 3  # RGB only: write_bitmap and the mitsuba command take it
     np.testing.assert_allclose(image, mine.image, atol=ROUND_TRIP_ATOL)
     assert mine.reflected.any()
+    # Without masks no shape needs a kind: Mitsuba's default (merging) load renders too.
+    merged = mi.load_file(str(path))
+    assert np.array(mi.render(merged)).shape == image.shape
 
 
 def test_default_load_merges_meshes_and_the_integrator_says_so(tmp_path, variant):
     """Mitsuba's default load merges meshes sharing a BSDF into one shape with an
-    empty id; whitted_ref refuses it and names the fix (optimize=False)."""
+    empty id; whitted_ref with its masks refuses it and names the fix (optimize=False)."""
     mats = dict(MATERIALS, mirror=Material("mirror", (0.2, 0.2, 0.2), reflectivity=0.5))
     triangle = Triangle(((-1.0, 0.5, -1.5), (0.0, 1.3, -1.5), (1.0, 0.5, -1.5)), "mirror")
     objects = [Plane((0.0, 1.0, 0.0), 1.0, "mirror"), triangle]
-    path = export_xml(make_scene(objects, LIGHT, mats, spp=1), tmp_path / "scene.xml")
+    scene = make_scene(objects, LIGHT, mats, spp=1)
+    path = export_xml(scene, tmp_path / "scene.xml", integrator="whitted_ref")
+    masked = path.read_text().replace('name="masks" value="false"', 'name="masks" value="true"')
+    path.write_text(masked)  # as a user asking for the masks would edit it
     register()
     merged = mi.load_file(str(path))
     assert "" in [s.id() for s in merged.shapes()]
