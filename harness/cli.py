@@ -17,6 +17,7 @@ import sys
 import traceback
 from collections.abc import Sequence
 
+from .define_option import add_define, parse_defines
 from .errors import BadInputs, Terminated, UsageError, terminations_raise
 
 EXIT_OK, EXIT_GATE_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL_ERROR = 0, 1, 2, 3
@@ -58,6 +59,7 @@ def _add_render(sub) -> None:
     p.add_argument("--adaptive", action="store_true", help="full spp only at edges (tracer)")
     p.add_argument("--numerics", default="robust", help="robust (default) or a textbook mode")
     p.add_argument("--explain", action="store_true", help="say what the renderer chose, and why")
+    add_define(p)
     p.add_argument(
         "--timeout",
         type=float,
@@ -69,8 +71,9 @@ def _add_render(sub) -> None:
 
 def _add_validate(sub) -> None:
     p = sub.add_parser("validate", help="check scene files without rendering")
-    p.add_argument("scenes", nargs="+")
+    p.add_argument("scenes", nargs="+", help="scene files or folders (their *.toml and *.xml)")
     p.add_argument("--allow-outside", action="store_true")
+    add_define(p)
 
 
 def _add_compare(sub) -> None:
@@ -120,10 +123,13 @@ def _add_conform(sub) -> None:
         " before any renders).",
     )
     p.add_argument(
-        "scenes", nargs="*", help="scene files or folders (default: the suite the package ships)"
+        "scenes",
+        nargs="*",
+        help="scene files or folders, their *.toml and *.xml (default: the packaged suite)",
     )
     p.add_argument("--suite", metavar="DIR", help="a folder of one's own scenes as the suite")
     p.add_argument("--feature", help="only the scenes that declare this feature")
+    add_define(p)
     p.add_argument("-j", "--jobs", type=int, default=1, help="scenes rendered at once")
     p.add_argument("--report", help="write the HTML report and results.json into this folder")
     p.add_argument("--json", help="write the results JSON to this file")
@@ -181,6 +187,14 @@ def _add_export(sub) -> None:
     p.add_argument("scene")
     p.add_argument("-o", "--output", required=True)
     p.add_argument("--spp", type=int)
+    p.add_argument(
+        "--integrator",
+        default="path",
+        choices=["path", "whitted_ref"],
+        help="path (default): stock Mitsuba's, which says where it is not the model;"
+        " whitted_ref: the project's exact Python plugin, RGB only (needs registering)",
+    )
+    add_define(p)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -218,12 +232,14 @@ def _dispatch(args: argparse.Namespace) -> int:
             numerics=args.numerics,
             explain=args.explain,
             timeout=args.timeout,
+            parameters=parse_defines(args.define),
         )
         return EXIT_OK
     if args.command == "validate":
         from .commands.validate import validate
 
-        return EXIT_BAD_INPUT if validate(args.scenes, args.allow_outside) else EXIT_OK
+        errors = validate(args.scenes, args.allow_outside, parse_defines(args.define))
+        return EXIT_BAD_INPUT if errors else EXIT_OK
     if args.command == "compare":
         from .commands.compare import compare, gates_of
 
@@ -268,6 +284,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             suite=args.suite,
             junit=args.junit,
             github=args.github,
+            parameters=parse_defines(args.define),
         )
         return _suite_status(suite)
     if args.command == "bench":
@@ -280,7 +297,7 @@ def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "export":
         from .commands.export import export
 
-        export(args.scene, args.output, args.spp)
+        export(args.scene, args.output, args.spp, args.integrator, parse_defines(args.define))
         return EXIT_OK
     raise UsageError(f"unknown command {args.command}")
 

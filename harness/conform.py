@@ -32,6 +32,7 @@ from .noise_gate import (
     predicted_maps,
     tracer_replica,
 )
+from .scene_files import load_scene_file, scene_files
 
 # Mitsuba's samples per pixel in the suite. Anti-aliased edges are the only
 # noisy pixels of a Whitted image; at 1024 spp the reference's edge noise is
@@ -370,19 +371,20 @@ class SuiteResult:
 
 
 def select_scenes(
-    paths: Sequence[str | Path], feature: str | None = None, allow_outside: bool = False
+    paths: Sequence[str | Path],
+    feature: str | None = None,
+    allow_outside: bool = False,
+    parameters: dict[str, str] | None = None,
 ) -> list[tracer.Scene]:
-    """Load the scenes (a folder stands for its *.toml) and keep those declaring `feature`.
+    """Load the scenes (a folder stands for its *.toml and *.xml) and keep those declaring
+    `feature`; `parameters` are the ``-D`` values of the XML scenes.
 
     Every file is loaded before any error is raised: `BadInputs` lists each refused one.
     """
-    files: list[Path] = []
-    for p in map(Path, paths):
-        files += sorted(p.glob("*.toml")) if p.is_dir() else [p]
     scenes, refused = [], []
-    for f in files:
+    for f in scene_files(paths):
         try:
-            scenes.append(tracer.load_scene(f, allow_outside=allow_outside))
+            scenes.append(load_scene_file(f, allow_outside, parameters))
         except tracer.SceneError as err:
             refused.append(err)
     if refused:

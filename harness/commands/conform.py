@@ -81,14 +81,14 @@ class SceneFailure:
     traceback: str | None = None
 
 
-Task = tuple  # (path, faults, refresh, variant, keep_images, allow_outside, timeout)
+Task = tuple  # (path, faults, refresh, variant, keep_images, allow_outside, timeout, parameters)
 
 
 def _judge(task: Task) -> SceneResult | SceneFailure:
     """Conform one scene; an internal error or its time budget comes back as a SceneFailure."""
-    path, faults, refresh, variant, keep, allow_outside, timeout = task
+    path, faults, refresh, variant, keep, allow_outside, timeout, parameters = task
     try:
-        scene = tracer.load_scene(path, allow_outside=allow_outside)
+        scene = tracer.load_scene(path, allow_outside=allow_outside, parameters=parameters)
         return conform_scene(
             scene,
             faults=faults,
@@ -235,6 +235,7 @@ def run_conform(
     suite: str | Path | None = None,
     junit: str | Path | None = None,
     github: bool = False,
+    parameters: dict[str, str] | None = None,
 ) -> SuiteResult:
     """Run the suite over `scenes` (default: the folder `suite`, else the packaged suite,
     `harness.suite`), print the table, write results (`json_path`, `junit`, `github`).
@@ -244,6 +245,7 @@ def run_conform(
     recorded as an error (`SceneResult.error`) and the others go on; with `debug`,
     the error's traceback is printed. `bench`, `hard_cases` and `mutation` name the files
     the report shows (`harness.report_inputs`); they are checked before any scene renders.
+    `parameters` are the ``-D`` values of the XML scenes.
     """
     from ..report_inputs import read_report_inputs
 
@@ -257,7 +259,7 @@ def run_conform(
             raise UsageError(f"{option}: shown only in a report, give --report DIR too")
     inputs = read_report_inputs(bench, hard_cases, mutation)
     try:
-        selected = select_scenes(_scene_paths(scenes, suite), feature, allow_outside)
+        selected = select_scenes(_scene_paths(scenes, suite), feature, allow_outside, parameters)
     except BadInputs:
         raise
     except ValueError as err:
@@ -268,7 +270,16 @@ def run_conform(
     folder = outputs.folder
     keep = report is not None
     tasks = [
-        (s.path, tuple(faults), refresh, variant, keep, allow_outside, scene_timeout)
+        (
+            s.path,
+            tuple(faults),
+            refresh,
+            variant,
+            keep,
+            allow_outside,
+            scene_timeout,
+            dict(s.parameters),
+        )  # fmt: skip
         for s in selected
     ]
     start = time.perf_counter()

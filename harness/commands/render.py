@@ -34,8 +34,10 @@ def render_scene(
     numerics: str = "robust",
     explain: bool = False,
     timeout: float | None = None,
+    parameters: dict[str, str] | None = None,
 ) -> Path:
     """Render `scene_path` into `output` (.png, .exr or .npy); returns the output path.
+    `parameters` give an XML scene's ``$name`` values (``-D``).
 
     Nothing is written unless the render completes (the file is renamed into place);
     an output that is one of the run's inputs, a file tracer did not write
@@ -51,7 +53,7 @@ def render_scene(
     if renderer not in RENDERERS:
         raise UsageError(f"--renderer: expected one of {', '.join(RENDERERS)}, got '{renderer}'")
     refuse_inputs(out, [scene_path], "-o")
-    scene = tracer.load_scene(scene_path, allow_outside=allow_outside)
+    scene = tracer.load_scene(scene_path, allow_outside=allow_outside, parameters=parameters)
     if numerics not in tracer.NUMERICS:
         raise UsageError(f"--numerics: expected one of {', '.join(tracer.NUMERICS)}")
     target = claim_file(out, "-o", WRITER, scene_inputs(scene))  # before the render

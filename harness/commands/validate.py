@@ -9,14 +9,22 @@ from pathlib import Path
 import tracer
 from tracer.errors import one_line
 
+from ..scene_files import load_scene_file, scene_files
 
-def validate(paths: Sequence[str | Path], allow_outside: bool = False) -> list[tracer.SceneError]:
-    """Load every scene: ``ok PATH`` on stdout for each good one, one line on stderr for
-    each bad one (all are checked, not only up to the first bad one). Returns the errors."""
+
+def validate(
+    paths: Sequence[str | Path],
+    allow_outside: bool = False,
+    parameters: dict[str, str] | None = None,
+) -> list[tracer.SceneError]:
+    """Load every scene (a folder stands for its *.toml and *.xml): ``ok PATH`` on stdout
+    for each good one, one line on stderr for each bad one (all are checked, not only up
+    to the first bad one). `parameters` are the ``-D`` values of XML scenes. Returns the
+    errors."""
     errors = []
-    for path in paths:
+    for path in scene_files(paths):
         try:
-            tracer.load_scene(path, allow_outside=allow_outside)
+            load_scene_file(path, allow_outside, parameters)
         except tracer.SceneError as err:
             errors.append(err)
             print(f"tracer: error: {err}", file=sys.stderr)

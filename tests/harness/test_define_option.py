@@ -1,0 +1,59 @@
+"""`-D name=value` gives an XML scene's $name, as Mitsuba's own -D (issue 22)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from harness.cli import main
+
+XML = Path(__file__).parents[1] / "tracer" / "xml"
+FIRST = XML / "docs-style-first.xml"  # $spp and $res, with <default>s of 16 and 48
+
+
+def _one_error_line(capsys) -> str:
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err
+    return err.strip()
+
+
+def test_render_takes_parameters_over_the_files_defaults(tmp_path, capsys):
+    out = tmp_path / "x.npy"
+    assert main(["render", str(FIRST), "-o", str(out), "-D", "res=12", "-D", "spp=1"]) == 0
+    assert np.load(out).shape == (12, 12, 3)
+    assert main(["render", str(FIRST), "-o", str(out), "--spp", "1"]) == 0
+    assert np.load(out).shape == (48, 48, 3)
+
+
+@pytest.mark.parametrize(
+    "define, words",
+    [
+        ("res", "-D: expected NAME=VALUE"),
+        ("2x=3", "-D: expected NAME=VALUE"),
+        ("unused=3", "parameters given but not used in the file: $unused"),
+    ],
+)
+def test_bad_parameters_are_one_line_and_exit_2(capsys, define, words):
+    assert main(["validate", str(FIRST), "-D", define]) == 2
+    assert words in _one_error_line(capsys)
+
+
+def test_a_parameter_given_twice_is_refused(capsys):
+    assert main(["validate", str(FIRST), "-D", "res=8", "-D", "res=9"]) == 2
+    assert "-D: res is given twice" in _one_error_line(capsys)
+
+
+def test_a_toml_scene_takes_no_parameters(tmp_path, capsys):
+    toml = XML / "sphere-floor.toml"
+    assert main(["render", str(toml), "-o", str(tmp_path / "x.npy"), "-D", "res=8"]) == 2
+    assert "apply only to Mitsuba XML scenes" in _one_error_line(capsys)
+    # validate and conform give -D to the XML scenes among theirs, as a folder's
+    assert main(["validate", str(toml), str(FIRST), "-D", "res=8"]) == 0
+
+
+def test_export_takes_parameters(tmp_path, capsys):
+    out = tmp_path / "e.xml"
+    assert main(["export", str(FIRST), "-o", str(out), "-D", "res=10"]) == 0
+    assert '<integer name="width" value="10"' in out.read_text()
