@@ -21,6 +21,9 @@ from .build import REPO
 from .run import Outcome, Run, Session, mutants_checked, sample, save
 
 SCORE_MIN, LOWER_BOUND_MIN = 0.95, 0.90  # the targets
+# Judged equivalents may be at most this share of the compiling sample: more would
+# say the operators or the sites are wrong, not that the suite is strong.
+EQUIVALENT_SHARE_MAX = 0.15
 DEFAULT_COUNT = 200
 
 
@@ -67,6 +70,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     seed = args.seed if args.seed is not None else secrets.randbits(63)
     print(f"mutation seed {seed} ({len(mutants)} sites)", flush=True)
+    print(f"generated scenes for survivors: seed {seed % 1_000_003}", flush=True)
     order = sample(mutants, seed)
     if args.key:
         order = [m for m in mutants if m.key in set(args.key)]
@@ -93,6 +97,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     print("\n".join(_summary(run)))
     print(f"wrote {args.json}")
     score, low = run.score()
+    t = run.tally()
+    compiled = t["killed"] + t["survived"] + t["equivalent"]
+    if compiled and t["equivalent"] > EQUIVALENT_SHARE_MAX * compiled:
+        share = t["equivalent"] / compiled
+        print(f"equivalents are {share:.0%} of the sample, over {EQUIVALENT_SHARE_MAX:.0%}")
+        return 1
     return 0 if score >= SCORE_MIN and low >= LOWER_BOUND_MIN else 1
 
 
