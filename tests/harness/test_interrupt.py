@@ -113,7 +113,7 @@ import os, signal, sys, time
 import harness.commands.export as command
 from tracer.atomic import atomic_path
 
-def export(scene, output, spp):
+def export(scene, output, spp, *args, **kwargs):
     with atomic_path(output) as tmp:
         tmp.write_bytes(b"half")
         os.kill(os.getpid(), signal.SIGTERM)
@@ -158,7 +158,7 @@ if sys.argv[1] == "cleanup":
 else:
     atexit.register(second_ctrl_c)
 
-def export(scene, output, spp):
+def export(scene, output, spp, *args, **kwargs):
     with atomic_path(output) as tmp:
         tmp.write_bytes(b"half")
         os.kill(os.getpid(), signal.SIGINT)

@@ -33,5 +33,5 @@ def test_render_quotes_the_scene_and_the_output(tmp_path, capsys):
 def test_hardcases_quotes_the_table_it_wrote(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(hardcases_main, "run_all", _hard_cases)
     assert hardcases_main.main(["--json", str(tmp_path / f"{HOSTILE}.json"), "--no-mitsuba"]) == 0
-    out = capsys.readouterr().out
-    _printed_safely(out.splitlines(keepends=True)[-1], 1)
+    wrote = [ln for ln in capsys.readouterr().out.splitlines(keepends=True) if "wrote" in ln]
+    _printed_safely("".join(wrote), 1)
