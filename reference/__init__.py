@@ -1,5 +1,9 @@
 """Mitsuba 3 as the reference renderer: scene conversion, Whitted integrator, cache.
 
+The names below are imported when first asked for (PEP 562), so that
+`reference.key`, which needs no Mitsuba, can be imported where Mitsuba is not
+installed (`tracer conform --refs DIR`).
+
 Examples
 --------
 >>> from reference import cached_reference
@@ -8,29 +12,40 @@ Examples
 ((240, 320, 3), dtype('uint8'))
 """
 
-from reference.cache import REFERENCE_CODE_VERSION, cache_dir, cache_key, cached_reference
-from reference.convert import scene_to_dict, shape_kinds
-from reference.export_xml import export_xml
-from reference.integrator import mask_channel_names
-from reference.integrator import register as register_integrator
-from reference.render import ReferenceRender, render_reference
-from reference.standins import StandIn, stand_ins
-from reference.variant import ReferenceUnavailable, choose_variant
+from __future__ import annotations
 
-__all__ = [
-    "REFERENCE_CODE_VERSION",
-    "ReferenceRender",
-    "ReferenceUnavailable",
-    "StandIn",
-    "cache_dir",
-    "cache_key",
-    "cached_reference",
-    "choose_variant",
-    "export_xml",
-    "mask_channel_names",
-    "register_integrator",
-    "render_reference",
-    "scene_to_dict",
-    "shape_kinds",
-    "stand_ins",
-]
+import importlib
+
+# Each public name and the module that defines it.
+_HOMES = {
+    "REFERENCE_CODE_VERSION": "reference.key",
+    "cache_dir": "reference.cache",
+    "cache_key": "reference.cache",
+    "cached_reference": "reference.cache",
+    "scene_to_dict": "reference.convert",
+    "shape_kinds": "reference.convert",
+    "export_xml": "reference.export_xml",
+    "mask_channel_names": "reference.integrator",
+    "register_integrator": "reference.integrator",
+    "ReferenceRender": "reference.render",
+    "render_reference": "reference.render",
+    "StandIn": "reference.standins",
+    "stand_ins": "reference.standins",
+    "ReferenceUnavailable": "reference.variant",
+    "choose_variant": "reference.variant",
+}
+# Names that differ from the defining module's own.
+_RENAMED = {"register_integrator": "register"}
+__all__ = sorted(_HOMES)
+
+
+def __getattr__(name: str):
+    if name not in _HOMES:
+        raise AttributeError(f"module 'reference' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_HOMES[name]), _RENAMED.get(name, name))
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return __all__

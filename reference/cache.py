@@ -1,18 +1,15 @@
 """A cache of reference renders on disk, outside git, safe for parallel workers.
 
-An entry is one `.npz` file named by a sha256 key over everything that changes
-a reference image: the scene file's bytes (an XML scene's `source` holds its
-includes and ``-D`` parameters too), whether the file itself is rendered
-(`reference.file_scene`) or the model, every mesh file's bytes, the scene model
-as loaded (so a loader default change is a miss too), spp, seed, sampler, the
-Mitsuba version and variant, and `REFERENCE_CODE_VERSION`, a hash of this
-package's own source. Entries are written to a temporary file in the cache
-folder and moved into place with `os.replace`, so a reader sees a whole entry or
-none; two workers racing on one key both write the same image and either wins.
-Each entry stores a sha256 of its arrays and its metadata; a damaged entry is
-reported with a warning and rendered again. A cache folder that is a file,
-unwritable or full is one line naming `TRACER_CACHE_DIR` (an `OutputError`),
-checked before the render.
+An entry is one `.npz` file named by `reference.key.cache_key`: a sha256 over
+everything that changes a reference image (the scene's bytes, mesh bytes and
+model, spp, seed, sampler, the Mitsuba version and variant, and
+`REFERENCE_CODE_VERSION`, a hash of this package's own source). Entries are
+written to a temporary file in the cache folder and moved into place with
+`os.replace`, so a reader sees a whole entry or none; two workers racing on one
+key both write the same image and either wins. Each entry stores a sha256 of
+its arrays and its metadata; a damaged entry is reported with a warning and
+rendered again. A cache folder that is a file, unwritable or full is one line
+naming `TRACER_CACHE_DIR` (an `OutputError`), checked before the render.
 
 | setting            | meaning                                  | default                  |
 |--------------------|------------------------------------------|--------------------------|
@@ -32,27 +29,16 @@ from pathlib import Path
 import mitsuba as mi
 import numpy as np
 
-from reference.file_scene import is_file_scene
+from reference.key import ENTRY_FORMAT, REFERENCE_CODE_VERSION, key_of_parts, key_parts
 from reference.render import ReferenceRender, render_reference
 from reference.variant import choose_variant
 from tracer.atomic import atomic_path, check_writable
-from tracer.scene import Mesh, Scene
+from tracer.scene import Scene
 
 CACHE_ENV = "TRACER_CACHE_DIR"
-# Bump when the entry layout changes, so old entries are misses, not errors.
-ENTRY_FORMAT = 2
 _ARRAYS = ("image", "kinds", "shadowed", "reflected")
 _PACKAGE = Path(__file__).resolve().parent
-
-
-def _code_version() -> str:
-    digest = hashlib.sha256()
-    for path in sorted(_PACKAGE.glob("*.py")):
-        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
-    return digest.hexdigest()[:16]
-
-
-REFERENCE_CODE_VERSION = _code_version()
+__all__ = ["ENTRY_FORMAT", "REFERENCE_CODE_VERSION", "cache_dir", "cache_key", "cached_reference"]
 
 
 def cache_dir() -> Path:
@@ -64,41 +50,10 @@ def cache_dir() -> Path:
     return base / ".cache" / "reference"
 
 
-def _mesh_bytes(scene: Scene, mesh: Mesh) -> bytes:
-    path = mesh.file if mesh.file.is_absolute() else scene.path.parent / mesh.file
-    try:
-        return path.read_bytes()
-    except OSError:
-        # A mesh built in code has no file: its arrays are its content.
-        return np.ascontiguousarray(mesh.vertices).tobytes() + mesh.faces.tobytes()
-
-
-def _model_text(scene: Scene) -> str:
-    """The loaded model, minus mesh arrays (hashed from their files)."""
-    objects = [
-        f"Mesh({o.file}, {o.material}, {o.dropped})" if isinstance(o, Mesh) else repr(o)
-        for o in scene.objects
-    ]
-    parts = [scene.camera, scene.render, sorted(scene.materials.items()), scene.lights, objects]
-    return repr(parts)
-
-
 def cache_key(scene: Scene, spp: int, seed: int, sampler: str, variant: str) -> str:
-    """The sha256 key of a reference render (hex)."""
-    digest = hashlib.sha256()
-
-    def add(label: str, data: bytes) -> None:
-        digest.update(f"{label}:{len(data)}:".encode() + data)
-
-    add("format", str(ENTRY_FORMAT).encode())
-    add("scene", scene.source)
-    add("rendered", b"file" if is_file_scene(scene) else b"model")
-    for mesh in (o for o in scene.objects if isinstance(o, Mesh)):
-        add("mesh", _mesh_bytes(scene, mesh))
-    add("model", _model_text(scene).encode())
-    add("render", f"{spp}|{seed}|{sampler}|{mi.__version__}|{variant}".encode())
-    add("code", REFERENCE_CODE_VERSION.encode())
-    return digest.hexdigest()
+    """The sha256 key of a reference render (hex), by the installed Mitsuba."""
+    parts = key_parts(scene, spp, seed, sampler, REFERENCE_CODE_VERSION)
+    return key_of_parts(parts, mi.__version__, variant)
 
 
 def _checksum(arrays: dict[str, np.ndarray], meta: dict) -> str:

@@ -41,11 +41,6 @@ _KIND_OF_TYPE = {
 LIGHT_MATCH_RTOL = 1e-5
 
 
-def is_file_scene(scene: Scene) -> bool:
-    """Whether `scene` was read from a Mitsuba XML file that Mitsuba can read again."""
-    return scene.path.suffix.lower() == ".xml" and scene.path.is_file()
-
-
 def _check_unchanged(scene: Scene) -> None:
     from tracer.xml_scene import xml_source
 

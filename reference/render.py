@@ -34,8 +34,9 @@ import mitsuba as mi
 import numpy as np
 
 from reference.convert import load_scene_dict, scene_to_dict
-from reference.file_scene import file_scene, is_file_scene, sampler_kind
+from reference.file_scene import file_scene, sampler_kind
 from reference.integrator import mask_channel_names, register
+from reference.key import is_file_scene
 from reference.variant import choose_variant
 from tracer.render import RenderTimeout
 from tracer.scene import KIND_CODE, PRIMITIVE_KINDS, Scene

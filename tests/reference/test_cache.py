@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from conftest import make_scene
 
-from reference import cache
+from reference import cache, key
 from reference.cache import cache_key, cached_reference
 from tracer.scene import Sphere
 
@@ -130,7 +130,7 @@ def test_key_covers_mesh_file_bytes(tmp_path):
 
 def test_code_version_hashes_this_package():
     assert len(cache.REFERENCE_CODE_VERSION) == 16
-    assert cache._code_version() == cache.REFERENCE_CODE_VERSION
+    assert key.code_version() == cache.REFERENCE_CODE_VERSION
 
 
 def _write_entry(args):
