@@ -147,6 +147,12 @@ def _add_conform(sub) -> None:
     p.add_argument("--hard-cases", metavar="FILE", help="show this harness.hardcases --json table")
     p.add_argument("--mutation", metavar="FILE", help="show this harness.mutation --json record")
     p.add_argument("--refresh", action="store_true", help="re-render cached references")
+    p.add_argument(
+        "--refs",
+        metavar="DIR",
+        help="read the references from this store (tracer refs save), with no Mitsuba;"
+        " a missing or stale entry is refused (exit 2) naming what changed",
+    )
     p.add_argument("--variant", help="Mitsuba variant (default llvm_ad_rgb)")
     p.add_argument(
         "--allow-outside", action="store_true", help="let mesh paths leave scene folders"
@@ -182,6 +188,49 @@ def _add_bench(sub) -> None:
     p.add_argument("--report", help="write bench.json into this folder (for conform --bench)")
 
 
+def _add_refs(sub) -> None:
+    p = sub.add_parser(
+        "refs",
+        help="the reference store: save the suite's references, or diff two stores",
+        description="A folder of Mitsuba references that tracer conform --refs reads without"
+        " Mitsuba; commit it, cache it or upload it as a CI artifact.",
+    )
+    verbs = p.add_subparsers(dest="refs_command", required=True, parser_class=_Parser)
+    save = verbs.add_parser(
+        "save",
+        help="write the references conform reads (cached, else rendered) into DIR",
+        description="Exit status: 0 saved; 2 bad input (a refused scene, DIR holds files"
+        " tracer did not write); 3 an internal error.",
+    )
+    save.add_argument("dir", metavar="DIR", help="the store folder (new, empty or a store)")
+    save.add_argument("scenes", nargs="*", help="scene files or folders (default: the suite)")
+    save.add_argument("--suite", metavar="DIR", help="a folder of one's own scenes as the suite")
+    save.add_argument("--allow-outside", action="store_true")
+    diff = verbs.add_parser(
+        "diff",
+        help="per scene, what changed between two stores",
+        description="Exit status: 0 no difference, 1 a difference, 2 bad input.",
+    )
+    diff.add_argument("old", metavar="OLD")
+    diff.add_argument("new", metavar="NEW")
+
+
+def _add_approve(sub) -> None:
+    p = sub.add_parser(
+        "approve",
+        help="render chosen references and golden digests again and approve them",
+        description="Re-renders the references of each SCENE into the store --refs DIR and"
+        " its golden digests into --digests FILE (default DIR/digests.json), printing what"
+        " changed. Exit status: 0 approved; 2 bad input (a digest change without --reason);"
+        " 3 an internal error.",
+    )
+    p.add_argument("scenes", nargs="+", metavar="SCENE", help="scene files or suite scene names")
+    p.add_argument("--refs", required=True, metavar="DIR", help="the reference store to write")
+    p.add_argument("--digests", metavar="FILE", help="the digest file (default DIR/digests.json)")
+    p.add_argument("--reason", default="", help="why the digests changed (needed when they did)")
+    p.add_argument("--allow-outside", action="store_true")
+
+
 def _add_export(sub) -> None:
     p = sub.add_parser("export", help="write the scene as a Mitsuba XML file")
     p.add_argument("scene")
@@ -212,6 +261,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_conform(sub)
     _add_export(sub)
     _add_bench(sub)
+    _add_refs(sub)
+    _add_approve(sub)
     return parser
 
 
@@ -285,8 +336,21 @@ def _dispatch(args: argparse.Namespace) -> int:
             junit=args.junit,
             github=args.github,
             parameters=parse_defines(args.define),
+            refs=args.refs,
         )
         return _suite_status(suite)
+    if args.command == "refs":
+        from .commands import refs
+
+        if args.refs_command == "save":
+            refs.save(args.dir, args.scenes, args.suite, args.allow_outside)
+            return EXIT_OK
+        return EXIT_GATE_FAILED if refs.diff(args.old, args.new) else EXIT_OK
+    if args.command == "approve":
+        from .commands.approve import approve
+
+        approve(args.scenes, args.refs, args.reason, args.digests, args.allow_outside)
+        return EXIT_OK
     if args.command == "bench":
         from .bench import REFERENCE_SPP, SPPS
         from .commands.bench import run_bench

@@ -19,7 +19,7 @@ import numpy as np
 
 import tracer
 
-from .errors import BadInputs
+from .errors import BadInputs, UsageError
 from .feature_masks import feature_mask, has_own_mask
 from .gates import Limits, limits_for
 from .metrics import CLIP_WARNING_FRACTION, ComparisonMaps, Metrics, compare_images
@@ -53,6 +53,8 @@ NOISE_SEED = SUITE_SEED + 1
 # Seeds of the reference's two independent halves (the passes of seed s use
 # s + i * a large odd stride, so the halves never share a pass's seed).
 REFERENCE_HALF_SEEDS = (0, 1)
+# The reference's sampler (that of `reference.cached_reference` by default).
+REFERENCE_SAMPLER = "stratified"
 
 
 @dataclass(frozen=True)
@@ -99,6 +101,7 @@ class SceneResult:
     overall_predicted: Metrics | None = None  # as in FeatureVerdict, for the whole image
     overall_bias: Bias | None = None
     overall_excess: Excess | None = None
+    reference_store: str | None = None  # the store the reference was read from (--refs)
 
     @property
     def failed_features(self) -> list[str]:
@@ -191,15 +194,39 @@ def _tracer_estimate(
     return Estimate(first.image, noise, pair, first.kinds, first.shadowed, first.reflected), first
 
 
-def _reference_estimate(scene: tracer.Scene, spp: int, variant, refresh) -> tuple[Estimate, dict]:
-    """The mean of two independent cached halves of `spp`, their replica and masks' union."""
+def reference_halves(
+    scene: tracer.Scene, spp: int | None = None, reference_spp: int = REFERENCE_SPP
+):
+    """The (spp, seed) of each half of the reference `conform_scene` judges `scene` against."""
+    half = max(1, max(reference_spp, spp or scene.render.spp) // 2)
+    return [(half, seed) for seed in REFERENCE_HALF_SEEDS]
+
+
+def _reference_halves(scene: tracer.Scene, halves, variant, refresh, refs) -> list:
+    """The halves from the store `refs` (checked: `harness.reference_store`), else the cache."""
+    if refs is not None:
+        from .reference_store import ReferenceStore
+
+        store = ReferenceStore(refs)
+        problem = store.check(scene, halves, REFERENCE_SAMPLER)
+        if problem is not None:
+            raise BadInputs([UsageError(problem)])
+        return store.read(scene)
     from reference import cached_reference
 
-    half = max(1, spp // 2)
-    a, b = (
-        cached_reference(scene, spp=half, seed=seed, variant=variant, refresh=refresh)
-        for seed in REFERENCE_HALF_SEEDS
-    )
+    return [
+        cached_reference(
+            scene, spp=spp, seed=seed, sampler=REFERENCE_SAMPLER, variant=variant, refresh=refresh
+        )
+        for spp, seed in halves
+    ]
+
+
+def _reference_estimate(
+    scene: tracer.Scene, halves, variant, refresh, refs=None
+) -> tuple[Estimate, dict]:
+    """The mean of two independent halves, their replica and masks' union."""
+    a, b = _reference_halves(scene, halves, variant, refresh, refs)
     image = ((a.image.astype(np.float64) + b.image) / 2.0).astype(np.float32)
     estimate = Estimate(
         image,
@@ -240,15 +267,16 @@ def conform_scene(
     keep_images: bool = False,
     adaptive: bool = False,
     timeout: float | None = None,
+    refs: str | Path | None = None,
 ) -> SceneResult:
     """Render `scene` with both renderers and judge it against its gates; `adaptive`
     renders the tracer's image in its adaptive mode, judged by the same gates.
 
     Both renderers' renders together stop at `timeout` seconds with
-    `tracer.render.RenderTimeout`.
+    `tracer.render.RenderTimeout`. With `refs`, the reference is read from that
+    store (`harness.reference_store`) and Mitsuba is never imported; a missing
+    or stale entry raises `BadInputs` naming what changed.
     """
-    from reference.render import time_budget
-
     faults = tuple(faults)
     deadline = None if timeout is None else time.monotonic() + timeout
 
@@ -256,10 +284,14 @@ def conform_scene(
         return None if deadline is None else max(deadline - time.monotonic(), 1e-3)
 
     mine, result = _tracer_estimate(scene, spp, faults, adaptive, left)
-    with time_budget(left()):
-        theirs, about = _reference_estimate(
-            scene, max(reference_spp, spp or scene.render.spp), variant, refresh
-        )
+    halves = reference_halves(scene, spp, reference_spp)
+    if refs is not None:
+        theirs, about = _reference_estimate(scene, halves, variant, refresh, refs)
+    else:
+        from reference.render import time_budget
+
+        with time_budget(left()):
+            theirs, about = _reference_estimate(scene, halves, variant, refresh)
     exposure = scene.gate.exposure
     maps = compare_images(mine.image, theirs.image, exposure)
     predicted = predicted_maps(mine.pair, theirs.pair, exposure)
@@ -301,6 +333,7 @@ def conform_scene(
         reference_spp=about["spp"],
         faults=faults,
         images=images,
+        reference_store=None if refs is None else str(refs),
     )
 
 

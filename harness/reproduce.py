@@ -18,9 +18,11 @@ from .conform import SUITE_SEED, SceneResult
 
 
 def reproduce_command(scene: SceneResult) -> str:
-    """`tracer conform SCENE [--plant-fault F ...]  # spp N, seed S, tracer V (commit)`."""
+    """`tracer conform SCENE [--plant-fault F ...] [--refs DIR]  # spp N, seed S, build`."""
     words = ["tracer", "conform", shlex.quote(str(Path(scene.path).absolute()))]
     for fault in scene.faults:
         words += ["--plant-fault", shlex.quote(fault)]
+    if scene.reference_store is not None:
+        words += ["--refs", shlex.quote(str(Path(scene.reference_store).absolute()))]
     build = f"tracer {tracer.__version__} ({build_commit() or 'commit unknown'})"
     return f"{' '.join(words)}  # spp {scene.spp}, seed {SUITE_SEED}, {build}"

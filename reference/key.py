@@ -78,9 +78,12 @@ def _sha(data: bytes) -> str:
 
 
 def key_parts(
-    scene: Scene, spp: int, seed: int, sampler: str, code: str = REFERENCE_CODE_VERSION
+    scene: Scene, spp: int, seed: int, sampler: str, code: str | None = None
 ) -> dict[str, str]:
-    """The parts of a reference's key (`PART_NAMES`): digests of the bytes, the settings as text."""
+    """The parts of a reference's key (`PART_NAMES`): digests of the bytes, the settings as text.
+
+    `code` is the reference code's version (default `REFERENCE_CODE_VERSION`, read at the call).
+    """
     meshes = hashlib.sha256()
     for mesh in (o for o in scene.objects if isinstance(o, Mesh)):
         data = _mesh_bytes(scene, mesh)
@@ -93,7 +96,7 @@ def key_parts(
         "spp": str(int(spp)),
         "seed": str(int(seed)),
         "sampler": sampler,
-        "code": code,
+        "code": code or REFERENCE_CODE_VERSION,
     }
 
 

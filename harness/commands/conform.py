@@ -81,12 +81,13 @@ class SceneFailure:
     traceback: str | None = None
 
 
-Task = tuple  # (path, faults, refresh, variant, keep_images, allow_outside, timeout, parameters)
+# (path, faults, refresh, variant, keep_images, allow_outside, timeout, parameters, refs)
+Task = tuple
 
 
 def _judge(task: Task) -> SceneResult | SceneFailure:
     """Conform one scene; an internal error or its time budget comes back as a SceneFailure."""
-    path, faults, refresh, variant, keep, allow_outside, timeout, parameters = task
+    path, faults, refresh, variant, keep, allow_outside, timeout, parameters, refs = task
     try:
         scene = tracer.load_scene(path, allow_outside=allow_outside, parameters=parameters)
         return conform_scene(
@@ -96,6 +97,7 @@ def _judge(task: Task) -> SceneResult | SceneFailure:
             variant=variant,
             keep_images=keep,
             timeout=timeout,
+            refs=refs,
         )
     except RenderTimeout:
         return SceneFailure(f"ran past its time budget of {timeout:g} s (--scene-timeout)")
@@ -191,6 +193,22 @@ def _claim_outputs(
     return Outputs(folder, json_out, junit_out, summary)
 
 
+def _check_refs(refs, scenes: Sequence[tracer.Scene], refresh: bool, variant) -> None:
+    """Every scene's entry in the store `refs`, before any render; BadInputs naming each problem."""
+    from ..conform import REFERENCE_SAMPLER, reference_halves
+    from ..reference_store import ReferenceStore
+
+    for option, given in (("--refresh", refresh), ("--variant", variant)):
+        if given:
+            raise UsageError(
+                f"{option}: renders with Mitsuba; not with --refs (a stored reference)"
+            )
+    store = ReferenceStore(refs)
+    problems = [store.check(s, reference_halves(s), REFERENCE_SAMPLER) for s in scenes]
+    if any(problems):
+        raise BadInputs([UsageError(p) for p in problems if p])
+
+
 def _scene_paths(scenes: Sequence[str | Path], suite: str | Path | None) -> list[str | Path]:
     """The scenes to select from: those named, else --suite DIR, else the packaged suite."""
     if suite is None:
@@ -236,6 +254,7 @@ def run_conform(
     junit: str | Path | None = None,
     github: bool = False,
     parameters: dict[str, str] | None = None,
+    refs: str | Path | None = None,
 ) -> SuiteResult:
     """Run the suite over `scenes` (default: the folder `suite`, else the packaged suite,
     `harness.suite`), print the table, write results (`json_path`, `junit`, `github`).
@@ -245,7 +264,9 @@ def run_conform(
     recorded as an error (`SceneResult.error`) and the others go on; with `debug`,
     the error's traceback is printed. `bench`, `hard_cases` and `mutation` name the files
     the report shows (`harness.report_inputs`); they are checked before any scene renders.
-    `parameters` are the ``-D`` values of the XML scenes.
+    `parameters` are the ``-D`` values of the XML scenes. With `refs`, the references
+    are read from that store (`harness.reference_store`), with no Mitsuba: every scene's
+    entry is checked first, and a missing or stale one is refused (`BadInputs`).
     """
     from ..report_inputs import read_report_inputs
 
@@ -266,6 +287,8 @@ def run_conform(
         raise UsageError(str(err)) from None
     if not selected:
         raise UsageError("no scenes selected")
+    if refs is not None:
+        _check_refs(refs, selected, refresh, variant)
     outputs = _claim_outputs(selected, report, json_path, junit, github)  # before any render
     folder = outputs.folder
     keep = report is not None
@@ -279,6 +302,7 @@ def run_conform(
             allow_outside,
             scene_timeout,
             dict(s.parameters),
+            refs,
         )  # fmt: skip
         for s in selected
     ]

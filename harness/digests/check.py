@@ -115,10 +115,10 @@ def pending(s: Scan, path: Path, full: bool, partial: bool) -> tuple[list[EntryC
     return differences(old.digests, new), new
 
 
-def approve(
-    changes: list[EntryChange], digests: Digests, path: Path, full: bool, reason: str
-) -> Path | None:
-    """Write `digests` to `path` with the note of `changes` and `reason`.
+def approved_library(
+    changes: list[EntryChange], digests: Digests, full: bool, reason: str
+) -> Library | None:
+    """The digest file's content holding `digests`, with the note of `changes` and `reason`.
 
     None when nothing changed; UsageError when something did and no reason is given."""
     if not changes:
@@ -129,7 +129,15 @@ def approve(
     if len(lines) > APPROVAL_LINES:
         lines = lines[:APPROVAL_LINES] + [f"and {len(lines) - APPROVAL_LINES} more"]
     approval = {"reason": reason, "changes": lines}
-    return save(Library(long_side(full), digests, approval, tracer.__version__), path)
+    return Library(long_side(full), digests, approval, tracer.__version__)
+
+
+def approve(
+    changes: list[EntryChange], digests: Digests, path: Path, full: bool, reason: str
+) -> Path | None:
+    """Write `approved_library` to `path`; None when nothing changed."""
+    library = approved_library(changes, digests, full, reason)
+    return None if library is None else save(library, path)
 
 
 def update(
