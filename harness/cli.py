@@ -44,8 +44,27 @@ class _Version(argparse.Action):
         parser.exit(EXIT_OK)
 
 
+def _sub(sub, name: str, command: str | None = None, **kwargs) -> argparse.ArgumentParser:
+    """A subcommand's parser: its epilog (`harness.cli_help`), and -v/-q (`harness.log`)."""
+    from .cli_help import HelpFormatter, epilog
+
+    p = sub.add_parser(
+        name, epilog=epilog(command or name), formatter_class=HelpFormatter, **kwargs
+    )
+    loud = p.add_mutually_exclusive_group()
+    loud.add_argument(
+        "-v", "--verbose", dest="verbosity", action="store_const", const=1, default=0,
+        help="say more: debug messages on stderr",
+    )  # fmt: skip
+    loud.add_argument(
+        "-q", "--quiet", dest="verbosity", action="store_const", const=-1,
+        help="say less: only warnings and errors on stderr",
+    )  # fmt: skip
+    return p
+
+
 def _add_render(sub) -> None:
-    p = sub.add_parser("render", help="render one scene to .png, .exr or .npy")
+    p = _sub(sub, "render", help="render one scene to .png, .exr or .npy")
     p.add_argument("scene")
     p.add_argument("-o", "--output", required=True)
     p.add_argument("--renderer", default="tracer", choices=["tracer", "mitsuba"])
@@ -70,7 +89,7 @@ def _add_render(sub) -> None:
 
 
 def _add_validate(sub) -> None:
-    p = sub.add_parser("validate", help="check scene files without rendering")
+    p = _sub(sub, "validate", help="check scene files without rendering")
     p.add_argument("scenes", nargs="+", help="scene files or folders (their *.toml and *.xml)")
     p.add_argument("--allow-outside", action="store_true")
     add_define(p)
@@ -79,7 +98,8 @@ def _add_validate(sub) -> None:
 def _add_compare(sub) -> None:
     from .flip import DEFAULT_PPD
 
-    p = sub.add_parser(
+    p = _sub(
+        sub,
         "compare",
         help="SSIM, Delta E and FLIP of two images against gates",
         description="Exit status: 0 every gate holds, 1 a gate failed, 2 bad input or usage."
@@ -115,7 +135,8 @@ def _add_compare(sub) -> None:
 def _add_conform(sub) -> None:
     from .conform import SCENE_TIMEOUT_SECONDS
 
-    p = sub.add_parser(
+    p = _sub(
+        sub,
         "conform",
         help="the conformance suite: tracer against Mitsuba",
         description="Exit status: the highest of 130 (interrupted) > 3 (a scene's internal"
@@ -175,7 +196,7 @@ def _add_conform(sub) -> None:
 
 
 def _add_bench(sub) -> None:
-    p = sub.add_parser("bench", help="speed against error, the tracer beside Mitsuba")
+    p = _sub(sub, "bench", help="speed against error, the tracer beside Mitsuba")
     p.add_argument("scenes", nargs="*", help="scene files (default: scenes/bench/)")
     p.add_argument("--spp", type=int, nargs="+", help="spp list (default 1 4 16 64 256)")
     p.add_argument(
@@ -189,15 +210,18 @@ def _add_bench(sub) -> None:
 
 
 def _add_refs(sub) -> None:
-    p = sub.add_parser(
+    p = _sub(
+        sub,
         "refs",
         help="the reference store: save the suite's references, or diff two stores",
         description="A folder of Mitsuba references that tracer conform --refs reads without"
         " Mitsuba; commit it, cache it or upload it as a CI artifact.",
     )
     verbs = p.add_subparsers(dest="refs_command", required=True, parser_class=_Parser)
-    save = verbs.add_parser(
+    save = _sub(
+        verbs,
         "save",
+        "refs save",
         help="write the references conform reads (cached, else rendered) into DIR",
         description="Exit status: 0 saved; 2 bad input (a refused scene, DIR holds files"
         " tracer did not write); 3 an internal error.",
@@ -206,8 +230,10 @@ def _add_refs(sub) -> None:
     save.add_argument("scenes", nargs="*", help="scene files or folders (default: the suite)")
     save.add_argument("--suite", metavar="DIR", help="a folder of one's own scenes as the suite")
     save.add_argument("--allow-outside", action="store_true")
-    diff = verbs.add_parser(
+    diff = _sub(
+        verbs,
         "diff",
+        "refs diff",
         help="per scene, what changed between two stores",
         description="Exit status: 0 no difference, 1 a difference, 2 bad input.",
     )
@@ -216,7 +242,8 @@ def _add_refs(sub) -> None:
 
 
 def _add_approve(sub) -> None:
-    p = sub.add_parser(
+    p = _sub(
+        sub,
         "approve",
         help="render chosen references and golden digests again and approve them",
         description="Re-renders the references of each SCENE into the store --refs DIR and"
@@ -232,7 +259,7 @@ def _add_approve(sub) -> None:
 
 
 def _add_export(sub) -> None:
-    p = sub.add_parser("export", help="write the scene as a Mitsuba XML file")
+    p = _sub(sub, "export", help="write the scene as a Mitsuba XML file")
     p.add_argument("scene")
     p.add_argument("-o", "--output", required=True)
     p.add_argument("--spp", type=int)
@@ -381,6 +408,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             args = build_parser().parse_args(argv)
             command, debug = args.command, args.debug
+            from .log import setup_logging
+
+            setup_logging(getattr(args, "verbosity", 0))
             return _dispatch(args)
         except (KeyboardInterrupt, Terminated) as stop:
             return _stopped(stop)

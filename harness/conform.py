@@ -10,6 +10,7 @@ declares it passes it.
 
 from __future__ import annotations
 
+import logging
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
@@ -34,6 +35,7 @@ from .noise_gate import (
 )
 from .scene_files import load_scene_file, scene_files
 
+log = logging.getLogger("tracer.conform")
 # Mitsuba's samples per pixel in the suite. Anti-aliased edges are the only
 # noisy pixels of a Whitted image; at 1024 spp the reference's edge noise is
 # half that of the tracer at the suite scenes' 256, so the comparison measures
@@ -211,9 +213,11 @@ def _reference_halves(scene: tracer.Scene, halves, variant, refresh, refs) -> li
         problem = store.check(scene, halves, REFERENCE_SAMPLER)
         if problem is not None:
             raise BadInputs([UsageError(problem)])
+        log.debug(f"{scene.path}: reference from {store.label}, entry {store.find(scene.path)}")
         return store.read(scene)
     from reference import cached_reference
 
+    log.debug(f"{scene.path}: reference halves {halves} from the cache (rendered when missing)")
     return [
         cached_reference(
             scene, spp=spp, seed=seed, sampler=REFERENCE_SAMPLER, variant=variant, refresh=refresh

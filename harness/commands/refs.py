@@ -87,7 +87,7 @@ def save(
         entries[name], files = record, files | data
         how = "from the cache" if all(r.from_cache for r in refs) else "rendered"
         spp, mitsuba = sum(r.spp for r in refs), refs[0].mitsuba_version
-        print(f"saved {name}: {len(refs)} halves, {spp} spp, Mitsuba {mitsuba} ({how})")
+        log.info(f"saved {name}: {len(refs)} halves, {spp} spp, Mitsuba {mitsuba} ({how})")
     write_entries(folder, entries, files)
     print(f"store {quote(folder.path)}: {len(entries)} entries")
     return list(entries)

@@ -183,3 +183,16 @@ def test_approve_never_writes_into_the_package(suite, tmp_path, capsys):
     args = ["approve", str(suite / "two-sided.toml"), "--refs", str(tmp_path / "s")]
     assert main([*args, "--digests", str(into), "--reason", "r"]) == 2
     assert "inside the installed package" in capsys.readouterr().err and not into.exists()
+
+
+def test_quiet_silences_what_save_says_along_the_way(suite, tmp_path, capsys):
+    scene = str(suite / "two-sided.toml")
+    assert main(["refs", "save", str(tmp_path / "a"), scene]) == 0
+    assert "tracer: saved two-sided.toml: 2 halves" in capsys.readouterr().err
+    assert main(["refs", "save", "-q", str(tmp_path / "b"), scene]) == 0
+    assert capsys.readouterr().err == ""
+
+
+def test_verbose_conform_says_where_each_reference_came_from(suite, store, capsys):
+    assert main(["conform", "-v", str(suite / "two-sided.toml"), "--refs", str(store)]) == 0
+    assert "two-sided.toml: reference from --refs" in capsys.readouterr().err
