@@ -7,7 +7,8 @@ version and variant; machine), ``faults`` (the planted faults of the run, empty
 for a real one), ``seconds``, then the kind's own sections: for "conform",
 ``passed``, ``scenes`` and ``features``; for "bench", ``bench``. Each conform
 scene carries its ``id`` (`harness.scene_ids`), the name of its images and
-section in the report.
+section in the report. docs/results-schema.md describes every key, the version
+and the compatibility rule.
 """
 
 from __future__ import annotations
@@ -110,6 +111,7 @@ def scene_record(s: SceneResult, scene_id: str) -> dict[str, Any]:
         "reference_spp": s.reference_spp,
         "seconds": {"tracer": s.tracer_seconds, "reference": s.reference_seconds},
         "reference_cached": s.reference_cached,
+        "reference_store": s.reference_store,
     }
 
 

@@ -75,6 +75,7 @@ def test_conform_gates_the_suite_from_the_store_without_mitsuba(suite, store, tm
     assert out.returncode == 0, out.stdout + out.stderr
     record = json.loads((tmp_path / "r.json").read_text())
     assert len(record["scenes"]) == len(SCENES)
+    assert {s["reference_store"] for s in record["scenes"]} == {str(store)}
     assert "3 passed, 0 failed" in out.stdout
 
 
