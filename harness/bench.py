@@ -34,7 +34,16 @@ from .suite import suite_dir
 # The converged reference: Mitsuba's stratified sampler at this spp (DESIGN: 4096 or more).
 REFERENCE_SPP = 4096
 SPPS = (1, 4, 16, 64, 256)
-MITSUBA_SAMPLERS = ("independent", "stratified", "multijitter")
+# The configurations of the curves in the order of the record's runs: the tracer's,
+# then Mitsuba's (`reference.mitsuba_renders`: its samplers, then its stock `path`).
+RUN_ORDER = (
+    "tracer",
+    "tracer-adaptive",
+    "mitsuba-independent",
+    "mitsuba-stratified",
+    "mitsuba-multijitter",
+    "mitsuba-path",
+)
 # Timed runs after the warm-up; the median is reported.
 REPEATS = 3
 # On the curves, a render whose warm-up took less than this runs again within
@@ -131,38 +140,14 @@ def _errors(image: np.ndarray, reference: np.ndarray) -> tuple[float, float, flo
 
 
 def _renders_at(scene: tracer.Scene, spp: int) -> dict[str, Callable[[], object]]:
-    """Every configuration of the curves at one spp, by renderer name."""
-    from reference import render_reference
+    """Every configuration of the curves at one spp, by renderer name (`RUN_ORDER`)."""
+    from reference import mitsuba_renders
 
     renders: dict[str, Callable[[], object]] = {
         "tracer": lambda: tracer.render(scene, spp=spp),
         "tracer-adaptive": lambda: tracer.render(scene, spp=spp, adaptive=True),
     }
-    for sampler in MITSUBA_SAMPLERS:
-        if sampler == "independent" or math.isqrt(spp) ** 2 == spp:
-            renders[f"mitsuba-{sampler}"] = lambda s=sampler: render_reference(
-                scene, spp=spp, seed=1, sampler=s
-            )
-    if not scene.has_reflection and scene.render.falloff == "inverse-square":
-        renders["mitsuba-path"] = _path_render(scene, spp)
-    return renders
-
-
-def _path_render(scene: tracer.Scene, spp: int) -> Callable[[], np.ndarray]:
-    """Mitsuba's stock `path` integrator at max_depth 2: the same image, natively."""
-    import mitsuba as mi
-
-    from reference.convert import scene_to_dict
-
-    mi_scene = mi.load_dict(
-        scene_to_dict(scene, spp, 1, "stratified", integrator={"type": "path", "max_depth": 2})
-    )
-
-    def render() -> np.ndarray:
-        image = np.asarray(mi.render(mi_scene, spp=spp, seed=1), dtype=np.float32)
-        return image[..., :3]
-
-    return render
+    return renders | mitsuba_renders(scene, spp)
 
 
 def _run(name: str, spp: int, timed: Timed, reference: np.ndarray, pixels: int) -> Run:
@@ -201,13 +186,7 @@ def curve_runs(scene: tracer.Scene, reference: np.ndarray, spps: Sequence[int]) 
         )
         for name, timed in timings.items():
             runs.append(_run(name, spp, timed, reference, pixels))
-    order = [
-        "tracer",
-        "tracer-adaptive",
-        *(f"mitsuba-{s}" for s in MITSUBA_SAMPLERS),
-        "mitsuba-path",
-    ]
-    return sorted(runs, key=lambda r: (order.index(r.renderer), r.spp))
+    return sorted(runs, key=lambda r: (RUN_ORDER.index(r.renderer), r.spp))
 
 
 def interleaved(

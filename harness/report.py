@@ -201,7 +201,7 @@ REPORT_WRITER = "tracer conform --report"
 def _bench_plots(bench: dict | None) -> list[dict] | None:
     if bench is None:
         return None
-    from .commands.bench import bench_plots
+    from .bench_report import bench_plots
 
     return bench_plots(bench)
 

@@ -1,5 +1,10 @@
 """Mitsuba 3 as the reference renderer: scene conversion, Whitted integrator, cache.
 
+The only package that imports Mitsuba: the harness asks it for references
+(`cached_reference`, `render_reference`), the bench's Mitsuba configurations
+(`mitsuba_renders`), ray queries (`MitsubaScene`) and what ran
+(`variant_and_version`).
+
 The names below are imported when first asked for (PEP 562), so that
 `reference.key`, which needs no Mitsuba, can be imported where Mitsuba is not
 installed (`tracer conform --refs DIR`).
@@ -33,6 +38,9 @@ _HOMES = {
     "stand_ins": "reference.standins",
     "ReferenceUnavailable": "reference.variant",
     "choose_variant": "reference.variant",
+    "variant_and_version": "reference.variant",
+    "mitsuba_renders": "reference.bench_renders",
+    "MitsubaScene": "reference.ray_queries",
 }
 # Names that differ from the defining module's own.
 _RENAMED = {"register_integrator": "register"}

@@ -139,6 +139,17 @@ def choose_variant(requested: str | None = None) -> str:
     return _chosen
 
 
+def variant_and_version() -> tuple[str, str]:
+    """Choose the reference variant (`choose_variant`) and return it with Mitsuba's version.
+
+    Returns
+    -------
+    tuple[str, str]
+        The variant now set and ``mitsuba.__version__``, for the header of a result.
+    """
+    return choose_variant(), mi.__version__
+
+
 def reset_choice() -> None:
     """Forget the cached default choice (for tests)."""
     global _chosen

@@ -23,7 +23,6 @@ from ..cpu_steal import cpu_ticks, steal_fraction
 from ..errors import UsageError
 from ..output_dir import OutputFolder, claim_folder
 from ..output_file import OutputFile, claim_file
-from ..plots import time_error_plot
 from ..results import SCHEMA, SCHEMA_VERSION, environment, finite_json, json_bytes, write_json
 from ..spp_option import check_spp
 from ..suite import bench_dir
@@ -81,48 +80,6 @@ def _print_specialisations(rows: list[dict]) -> None:
         )
 
 
-def _headlines(scene: dict) -> list[tuple[str, str]]:
-    """The figures a reader of the report wants beside a scene's plot."""
-    d = scene["derived"]
-    rows = [
-        (f"throughput at {spp} spp, tracer / Mitsuba stratified", f"x{t['ratio']:.2f}")
-        for spp, t in d["throughput"].items()
-    ]
-    for target, e in d["equal_error"].items():
-        s = e["speedup"]
-        rows.append(
-            (
-                f"equal-error speed-up at Delta E {target}",
-                f"x{s:.1f} ({e['fastest_tracer']} vs {e['fastest_mitsuba']})"
-                if s
-                else "not reached",
-            )
-        )
-    if "thread_scaling" in d:
-        rows.append(("thread scaling, 1 core to all", f"x{d['thread_scaling']:.2f}"))
-    if "virtual_over_kind" in d:
-        rows.append(
-            ("virtual dispatch / dispatch by kind (time)", f"x{d['virtual_over_kind']:.3f}")
-        )
-    for name, n in scene.get("numerics", {}).items():
-        rows.append(
-            (f"numerics {name}, 16 spp", f"{n['seconds']:.3f} s, Delta E {n['delta_e_mean']:.4f}")
-        )
-    return rows
-
-
-def bench_plots(record: dict) -> list[dict]:
-    """Per scene: its time-against-error plot (None: nothing to plot) and headline figures."""
-    return [
-        {
-            "title": s["title"],
-            "plot": time_error_plot(s["title"], s["runs"], TARGET_ERRORS),
-            "headlines": _headlines(s),
-        }
-        for s in record["bench"]["scenes"]
-    ]
-
-
 def _claim_outputs(
     paths: Sequence[Path], json_path: str | Path | None, report: str | Path | None
 ) -> tuple[OutputFolder | None, OutputFile | None]:
@@ -167,16 +124,12 @@ def run_bench(
     steal = steal_fraction(ticks)
     if steal is not None:
         print(f"CPU time taken by the host during the bench (steal): {steal:.0%}")
-    variant = None
     try:
-        from reference import choose_variant
+        from reference import variant_and_version
 
-        variant = choose_variant()
-        import mitsuba
-
-        mitsuba_version = mitsuba.__version__
-    except ImportError:
-        mitsuba_version = None
+        variant, mitsuba_version = variant_and_version()
+    except ImportError:  # no Mitsuba installed
+        variant = mitsuba_version = None
     environment_record = environment(mitsuba_version, variant)
     environment_record["machine"]["cpu_steal"] = steal
     record = {

@@ -8,17 +8,27 @@ return the figures keyed by table column.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 import tracer
 from tracer.scene import SceneObject
 
-from .mitsuba_rays import MitsubaScene
 from .record import MITSUBA, numerics_of
 from .scenes import scene_of
 
+if TYPE_CHECKING:
+    from reference import MitsubaScene
+
 Score = Callable[[np.ndarray, np.ndarray], float]
+
+
+def mitsuba_scene(objects: Sequence[SceneObject], standin_size: float) -> MitsubaScene:
+    """Mitsuba's scene of `objects` for ray queries; Mitsuba is imported only when asked."""
+    from reference import MitsubaScene
+
+    return MitsubaScene(objects, standin_size)
 
 
 def hit_figures(
@@ -36,7 +46,7 @@ def hit_figures(
     for column in modes:
         hits = tracer.intersect(scene, o, d, numerics=numerics_of(column))
         out[column] = score(hits.t, hits.prim)
-    out[MITSUBA] = score(*MitsubaScene(objects, standin_size).intersect(o, d)) if mitsuba else None
+    out[MITSUBA] = score(*mitsuba_scene(objects, standin_size).intersect(o, d)) if mitsuba else None
     return out
 
 
@@ -54,7 +64,7 @@ def _figures(
     out: dict[str, float | None] = {
         column: score(traced(scene, numerics_of(column))) for column in modes
     }
-    out[MITSUBA] = score(referenced(MitsubaScene(objects, standin_size))) if mitsuba else None
+    out[MITSUBA] = score(referenced(mitsuba_scene(objects, standin_size))) if mitsuba else None
     return out
 
 

@@ -77,7 +77,7 @@ def run_all(
     """Measure every case; `on_record` sees each record as it comes."""
     version = variant = None
     if mitsuba:
-        from .mitsuba_rays import variant_and_version
+        from reference import variant_and_version
 
         variant, version = variant_and_version()
     records = []

@@ -20,7 +20,7 @@ import tracer
 from tracer.scene import FiniteCylinder, InfiniteCylinder, Plane, SceneObject, Sphere, Triangle
 
 from .inputs import hemisphere_directions, random_directions, rng, tangent_frame, unit
-from .mitsuba_rays import MitsubaScene
+from .measure import mitsuba_scene
 from .record import MITSUBA, SPAWN_MODES, CaseRecord, numerics_of, per_million
 from .scenes import MATTE, scene_of
 
@@ -106,7 +106,7 @@ def reintersect(shape: str, mitsuba: bool = True) -> CaseRecord:
             if column == MITSUBA:
                 if not fine:
                     continue
-                verdict = MitsubaScene([obj], standin_size=1e6).shadow(o, d, lights)
+                verdict = mitsuba_scene([obj], standin_size=1e6).shadow(o, d, lights)
             else:
                 verdict = tracer.shadow_query(
                     scene_of([obj]), o, d, lights, numerics=numerics_of(column)

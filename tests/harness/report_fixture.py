@@ -119,9 +119,8 @@ def write_bench(monkeypatch, json_path: Path | None = None, report: Path | None 
     monkeypatch.setattr(command, "bench_scene", _scene_bench)
     monkeypatch.setattr(command, "specialisation_runs", lambda: [dict(SPECIALISATION)])
     reference = types.ModuleType("reference")
-    reference.choose_variant = lambda: "llvm_ad_rgb"
+    reference.variant_and_version = lambda: ("llvm_ad_rgb", "3.9.1")
     monkeypatch.setitem(sys.modules, "reference", reference)
-    monkeypatch.setitem(sys.modules, "mitsuba", types.SimpleNamespace(__version__="3.9.1"))
     return command.run_bench([BENCH_SCENE], [1, 4, 16], json_path, report, specialisations=True)
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from harness.bench import Run, SceneBench, derived, interleaved, time_to_error
-from harness.commands.bench import bench_plots
+from harness.bench_report import bench_plots
 from harness.cpu_steal import CpuTicks, steal_fraction
 from harness.report import build_report, render_html
 

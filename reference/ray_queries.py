@@ -1,7 +1,8 @@
-"""The same rays in Mitsuba: nearest hits, shadow tests and mirror bounces.
+"""Ray queries in Mitsuba: nearest hits, shadow tests and mirror bounces of given rays.
 
+The hard cases (`harness.hardcases`) ask Mitsuba these through `MitsubaScene`.
 Shapes are plain Mitsuba shapes built here with `mi.load_dict` (not
-`reference.convert`'s camera-sized stand-ins), so each hard case controls the
+`scene_to_dict`'s camera-sized stand-ins), so each hard case controls the
 exact geometry: a `sphere`, a `cylinder` (+ `disk` caps), the suite's tiled
 mesh stand-in for a plane, and an in-memory mesh for triangles. Infinite primitives get a stand-in
 of half-size `standin_size`, chosen by each case so that no ray of the case can
@@ -16,31 +17,31 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import drjit as dr
+import mitsuba as mi
 import numpy as np
 
-from tracer.scene import FiniteCylinder, InfiniteCylinder, Mesh, Plane, SceneObject, Sphere
+from reference.convert import MeshData, frame_matrix, in_memory_mesh
+from reference.standins import StandIn, plane_mesh, ring_levels
+from reference.variant import choose_variant
+from tracer.scene import (
+    FiniteCylinder,
+    InfiniteCylinder,
+    Material,
+    Mesh,
+    Plane,
+    SceneObject,
+    Sphere,
+)
 
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
-
-
-def variant_and_version() -> tuple[str, str]:
-    """Choose the reference variant (llvm_ad_rgb) and return it with Mitsuba's version."""
-    from reference.variant import choose_variant
-
-    variant = choose_variant()
-    import mitsuba as mi
-
-    return variant, mi.__version__
 
 
 def _diffuse() -> dict:
     return {"type": "diffuse"}
 
 
-def _mesh(index: int, vertices: np.ndarray, faces: np.ndarray):
-    from reference.convert import MeshData, in_memory_mesh
-    from tracer.scene import Material
-
+def _mesh(index: int, vertices: np.ndarray, faces: np.ndarray) -> mi.Mesh:
     data = MeshData(
         f"s{index:03d}",
         "mesh",
@@ -51,9 +52,7 @@ def _mesh(index: int, vertices: np.ndarray, faces: np.ndarray):
     return in_memory_mesh(data, _diffuse())
 
 
-def _transform(matrix: np.ndarray):
-    import mitsuba as mi
-
+def _transform(matrix: np.ndarray) -> mi.ScalarTransform4f:
     return mi.ScalarTransform4f(np.asarray(matrix, dtype=float).tolist())
 
 
@@ -64,8 +63,6 @@ def _plane(index: int, plane: Plane, size: float):
     A single `rectangle` that large errs by ~size * 2^-24 in t (1e-3 relative at
     1e4), which would measure the stand-in rather than Mitsuba's intersection.
     """
-    from reference.standins import StandIn, plane_mesh, ring_levels
-
     n = np.asarray(plane.normal, dtype=float)
     length = float(np.linalg.norm(n))
     centre = tuple((-(plane.d / length) * (n / length)).tolist())
@@ -80,8 +77,6 @@ def _plane(index: int, plane: Plane, size: float):
 
 
 def _finite_cylinder(sid: str, cyl: FiniteCylinder) -> dict[str, dict]:
-    from reference.convert import frame_matrix
-
     out = {
         sid: {
             "type": "cylinder",
@@ -139,10 +134,7 @@ class MitsubaScene:
     """A Mitsuba scene of tracer objects, and the map from its shapes to object indices."""
 
     def __init__(self, objects: Sequence[SceneObject], standin_size: float = 1e4) -> None:
-        import drjit as dr
-        import mitsuba as mi
-
-        variant_and_version()
+        choose_variant()
         spec: dict = {"type": "scene", "embree_use_robust_intersections": True}
         for index, obj in enumerate(objects):
             spec.update(_shape_entries(index, obj, standin_size))
@@ -161,17 +153,12 @@ class MitsubaScene:
         }
 
     def _rays(self, o: np.ndarray, d: np.ndarray):
-        import mitsuba as mi
-
         o32 = np.ascontiguousarray(np.asarray(o, dtype=np.float32).T)
         d32 = np.ascontiguousarray(np.asarray(d, dtype=np.float32).T)
         return mi.Ray3f(mi.Point3f(o32), mi.Vector3f(d32))
 
     def intersect(self, o: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Nearest hits: t (float64, inf on a miss) and object index (-1 on a miss)."""
-        import drjit as dr
-        import mitsuba as mi
-
         si = self.scene.ray_intersect(self._rays(o, d))
         valid = np.array(si.is_valid(), dtype=bool)
         t = np.where(valid, np.array(si.t, dtype=np.float64), np.inf)
@@ -181,8 +168,6 @@ class MitsubaScene:
 
     def shadow(self, o: np.ndarray, d: np.ndarray, lights: np.ndarray) -> np.ndarray:
         """From each ray's nearest hit, -1 miss / 0 light visible / 1 occluded."""
-        import mitsuba as mi
-
         si = self.scene.ray_intersect(self._rays(o, d))
         valid = si.is_valid()
         l32 = np.ascontiguousarray(np.asarray(lights, dtype=np.float32).T)
@@ -192,9 +177,6 @@ class MitsubaScene:
 
     def bounce(self, o: np.ndarray, d: np.ndarray, max_bounces: int) -> np.ndarray:
         """Successive mirror reflections (about the geometric normal) before escaping."""
-        import drjit as dr
-        import mitsuba as mi
-
         ray = self._rays(o, d)
         active = mi.Bool(True)
         count = mi.UInt32(0)
