@@ -18,6 +18,7 @@ import math
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
@@ -289,18 +290,21 @@ def specialisation_runs(spp: int = SPECIALISATION_SPP) -> list[dict]:
 
 
 def whole_process_seconds(scene_path: Path, renderer: str, spp: int = PROCESS_SPP) -> float:
-    """Wall time of `tracer render` as a fresh process (imports and JIT included)."""
-    out = Path(f"/tmp/tracer-bench-{renderer}.npy")
-    start = time.perf_counter()
-    subprocess.run(
-        [sys.executable, "-m", "harness.cli", "render", str(scene_path), "-o", str(out),
-         "--renderer", renderer, "--spp", str(spp)],
-        check=True,
-        capture_output=True,
-    )  # fmt: skip
-    seconds = time.perf_counter() - start
-    out.unlink(missing_ok=True)
-    return seconds
+    """Wall time of `tracer render` as a fresh process (imports and JIT included).
+
+    Its image goes into a temporary folder of this call's own (`tempfile`), removed
+    after, so two benches at once never write one file.
+    """
+    with tempfile.TemporaryDirectory(prefix="tracer-bench-") as folder:
+        out = Path(folder) / f"{renderer}.npy"
+        start = time.perf_counter()
+        subprocess.run(
+            [sys.executable, "-m", "harness.cli", "render", str(scene_path), "-o", str(out),
+             "--renderer", renderer, "--spp", str(spp)],
+            check=True,
+            capture_output=True,
+        )  # fmt: skip
+        return time.perf_counter() - start
 
 
 def time_to_error(runs: list[Run], target: float) -> float | None:

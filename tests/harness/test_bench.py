@@ -191,3 +191,29 @@ def test_bench_of_named_scenes_times_them_only_at_the_reference_spp_asked(
     assert '"reference_spp": 16' in out.read_text()
     assert "specialisations: not timed" in capsys.readouterr().out
     assert main([*args[:-4], "--reference-spp", "15"]) == 2
+
+
+def test_whole_process_runs_write_into_folders_of_their_own(tmp_path, monkeypatch):
+    import tempfile
+    from pathlib import Path
+
+    from harness import bench
+
+    outputs: list[Path] = []
+
+    def run(args, **kwargs):
+        out = Path(args[args.index("-o") + 1])
+        assert not out.exists()
+        out.write_bytes(b"image")
+        outputs.append(out)
+
+    monkeypatch.setattr(bench.subprocess, "run", run)
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    mine = tmp_path / "tracer-bench-tracer.npy"  # a file of someone else's, by the old name
+    mine.write_bytes(b"mine")
+    for _ in range(2):
+        assert bench.whole_process_seconds(Path("s.toml"), "tracer") >= 0.0
+    first, second = outputs
+    assert first.parent != second.parent  # two benches at once never share a file
+    assert all(tmp_path in o.parents and not o.parent.exists() for o in outputs)
+    assert mine.read_bytes() == b"mine"
