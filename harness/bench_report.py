@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .bench import TARGET_ERRORS
+from .bench_analysis import TARGET_ERRORS
 from .plots import time_error_plot
 
 

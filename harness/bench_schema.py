@@ -27,7 +27,7 @@ ENVIRONMENT_SHAPE = Obj(
         "machine": _MACHINE,
     }
 )
-# One configuration at one spp (`harness.bench.Run` and its throughput).
+# One configuration at one spp (`harness.bench_records.Run` and its throughput).
 _RUN = Obj(
     {
         "renderer": Str(),

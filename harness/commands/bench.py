@@ -11,14 +11,9 @@ import tracer
 from tracer.atomic import quote
 from tracer.outputs import scene_inputs
 
-from ..bench import (
-    REFERENCE_SPP,
-    SPPS,
-    TARGET_ERRORS,
-    bench_record_scene,
-    bench_scene,
-    specialisation_runs,
-)
+from ..bench import REFERENCE_SPP, SPPS, bench_scene, specialisation_runs
+from ..bench_analysis import TARGET_ERRORS
+from ..bench_records import bench_record_scene
 from ..cpu_steal import cpu_ticks, steal_fraction
 from ..errors import UsageError
 from ..output_dir import OutputFolder, claim_folder

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.bench import Run, SceneBench
+from harness.bench_records import Run, SceneBench
 from harness.conform import FeatureVerdict, SceneResult, SuiteResult
 from harness.gates import Limits
 from harness.hardcases.record import COLUMNS, CaseRecord

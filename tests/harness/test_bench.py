@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from harness.bench import Run, SceneBench, derived, interleaved, time_to_error
+from harness.bench_analysis import derived, time_to_error
+from harness.bench_records import Run, SceneBench
 from harness.bench_report import bench_plots
+from harness.bench_timing import interleaved
 from harness.cpu_steal import CpuTicks, steal_fraction
 from harness.report import build_report, render_html
 
@@ -66,7 +68,7 @@ def test_interleaved_warms_up_then_alternates_and_keeps_the_results():
 
 
 def test_cheap_renders_run_more_often_per_round_and_slow_ones_once():
-    from harness.bench import CHEAP_ROUND_SECONDS, CHEAP_RUNS_PER_ROUND, runs_per_round
+    from harness.bench_timing import CHEAP_ROUND_SECONDS, CHEAP_RUNS_PER_ROUND, runs_per_round
 
     assert runs_per_round(2.0, CHEAP_ROUND_SECONDS) == 1
     assert runs_per_round(CHEAP_ROUND_SECONDS / 2.5, CHEAP_ROUND_SECONDS) == 3
@@ -76,7 +78,7 @@ def test_cheap_renders_run_more_often_per_round_and_slow_ones_once():
 
 
 def test_short_rounds_go_on_until_they_span_the_time_asked_up_to_the_cap(monkeypatch):
-    from harness import bench
+    from harness import bench_timing
 
     def count(**kw):
         return len(interleaved({"a": lambda: None}, 3, **kw)["a"].times)
@@ -87,7 +89,7 @@ def test_short_rounds_go_on_until_they_span_the_time_asked_up_to_the_cap(monkeyp
     # Rounds of 2 s each (every reading of the clock moves it 1 s): three of them
     # already span 5 s, so no more follow.
     clock = iter(range(1000))
-    monkeypatch.setattr(bench.time, "perf_counter", lambda: float(next(clock)))
+    monkeypatch.setattr(bench_timing.time, "perf_counter", lambda: float(next(clock)))
     assert count(span_seconds=5.0, max_repeats=7) == 3
 
 
@@ -96,7 +98,7 @@ def test_curves_take_turns_at_each_spp_and_come_back_grouped(monkeypatch):
 
     import numpy as np
 
-    from harness import bench
+    from harness import bench, bench_timing
 
     calls: list[tuple[str, int]] = []
 
@@ -116,8 +118,10 @@ def test_curves_take_turns_at_each_spp_and_come_back_grouped(monkeypatch):
     # Per spp: one warm-up each, then rounds with the two renderers alternating;
     # these instant renders are the cheapest kind, run CHEAP_RUNS_PER_ROUND times a
     # round, and their rounds never fill CURVE_SPAN_SECONDS, so there are MAX_ROUNDS.
-    cheap = bench.CHEAP_RUNS_PER_ROUND
-    rounds = ([("tracer", 1)] * cheap + [("mitsuba-stratified", 1)] * cheap) * bench.MAX_ROUNDS
+    cheap = bench_timing.CHEAP_RUNS_PER_ROUND
+    rounds = (
+        [("tracer", 1)] * cheap + [("mitsuba-stratified", 1)] * cheap
+    ) * bench_timing.MAX_ROUNDS
     per_spp = [("tracer", 1), ("mitsuba-stratified", 1)] + rounds
     assert calls == per_spp + [(n, 4) for n, _ in per_spp]
     assert [(r.renderer, r.spp) for r in runs] == [
