@@ -39,5 +39,8 @@ def test_scene_conforms(path):
             pytest.fail(
                 f"{path.name} ({mode}): " + "; ".join(result.failures) + f" (images in {where})"
             )
-        for feature, verdict in result.verdicts.items():
-            assert verdict.passed, f"{mode}: {feature}"
+        # A pass means something only if everything was judged: the whole image, each
+        # feature the scene declares (`passed` alone holds for a feature never judged).
+        assert result.error is None
+        assert result.overall.pixels == scene.camera.width * scene.camera.height, mode
+        assert list(result.verdicts) == list(scene.info.features), mode
