@@ -1,4 +1,4 @@
-"""The hard-case records, measured once per test session (with Mitsuba where it runs)."""
+"""The hard-case records, measured once per test session (with Mitsuba where installed)."""
 
 from __future__ import annotations
 
@@ -20,14 +20,11 @@ def case_id(case) -> str:
 
 @pytest.fixture(scope="session")
 def run() -> Run:
-    """Every case, with the Mitsuba column where Mitsuba is installed and its variant
-    loads (else without it: `Run.variant` is None and the column None)."""
-    if importlib.util.find_spec("mitsuba") is not None:
-        try:
-            return run_all(mitsuba=True, cases=CASES)
-        except Exception:  # no usable LLVM: the variant refuses; the column is skipped
-            pass
-    return run_all(mitsuba=False, cases=CASES)
+    """Every case, with the Mitsuba column where Mitsuba is installed (else without it:
+    `Run.variant` is None and the column None). Installed but failing, as where CI
+    requires LLVM and it does not work (`reference.variant`), is an error, never a
+    skip: CI fails rather than fall back."""
+    return run_all(mitsuba=importlib.util.find_spec("mitsuba") is not None, cases=CASES)
 
 
 @pytest.fixture(scope="session")

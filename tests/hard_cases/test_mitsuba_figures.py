@@ -1,5 +1,5 @@
 """Mitsuba's column of every hard case against the figures measured with `MITSUBA_MEASURED`
-(`harness.hardcases.expected`); skipped where Mitsuba does not run."""
+(`harness.hardcases.expected`); skipped only where Mitsuba is not installed."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from harness.hardcases.record import MITSUBA, TRACER
 @pytest.fixture(scope="module")
 def measured(run):
     if run.variant is None:
-        pytest.skip("Mitsuba unavailable: its column was not measured")
+        pytest.skip("Mitsuba is not installed: its column was not measured")
     return {r.name: r for r in run.records}
 
 
