@@ -17,6 +17,7 @@ import json
 import math
 import os
 import platform
+from collections.abc import Sequence
 from dataclasses import asdict
 from datetime import UTC, datetime
 from pathlib import Path
@@ -58,6 +59,19 @@ def environment(mitsuba_version: str | None = None, variant: str | None = None) 
             "system": f"{platform.system()} {platform.release()}",
             "python": platform.python_version(),
         },
+    }
+
+
+def envelope(kind: str, env: dict[str, Any], faults: Sequence[str], seconds: float) -> dict:
+    """The top of every results file, in its order; the kind's own sections follow it."""
+    return {
+        "schema": SCHEMA,
+        "schema_version": SCHEMA_VERSION,
+        "kind": kind,
+        "created": datetime.now(UTC).isoformat(timespec="seconds"),
+        "environment": env,
+        "faults": list(faults),
+        "seconds": seconds,
     }
 
 
@@ -124,13 +138,7 @@ def conform_record(suite: SuiteResult) -> dict[str, Any]:
     )
     return finite_json(
         {
-            "schema": SCHEMA,
-            "schema_version": SCHEMA_VERSION,
-            "kind": "conform",
-            "created": datetime.now(UTC).isoformat(timespec="seconds"),
-            "environment": env,
-            "faults": list(suite.faults),
-            "seconds": suite.seconds,
+            **envelope("conform", env, suite.faults, suite.seconds),
             "passed": suite.passed,
             "counts": {
                 "scenes": len(suite.scenes),

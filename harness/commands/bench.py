@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
-from datetime import UTC, datetime
 from pathlib import Path
 
 import tracer
@@ -18,7 +17,7 @@ from ..cpu_steal import cpu_ticks, steal_fraction
 from ..errors import UsageError
 from ..output_dir import OutputFolder, claim_folder
 from ..output_file import OutputFile, claim_file
-from ..results import SCHEMA, SCHEMA_VERSION, environment, finite_json, json_bytes, write_json
+from ..results import envelope, environment, finite_json, json_bytes, write_json
 from ..spp_option import check_spp
 from ..suite import bench_dir
 
@@ -128,13 +127,7 @@ def run_bench(
     environment_record = environment(mitsuba_version, variant)
     environment_record["machine"]["cpu_steal"] = steal
     record = {
-        "schema": SCHEMA,
-        "schema_version": SCHEMA_VERSION,
-        "kind": "bench",
-        "created": datetime.now(UTC).isoformat(timespec="seconds"),
-        "environment": environment_record,
-        "faults": [],
-        "seconds": time.perf_counter() - start,
+        **envelope("bench", environment_record, [], time.perf_counter() - start),
         "bench": {
             "spps": list(spps),
             "targets": list(TARGET_ERRORS),
