@@ -24,12 +24,22 @@ from harness.conform import NOISE_SEED, SUITE_SEED, conform_scene
 from harness.digests.digest import digest_render
 from harness.digests.grid import REDUCED_SIDE, scene_key, suite_scenes
 from harness.digests.run import render_scene
+from tracer.render import RenderTimeout
 
 SUITE = Path(__file__).resolve().parents[2] / "scenes"
+# A scene may take this many times its unchanged time (plus the floor) before the
+# mutant is judged to hang there: a slow mutant is stopped at the scene it slows,
+# not after the whole stage's time-out.
+SCENE_TIMEOUT_FACTOR, SCENE_TIMEOUT_FLOOR_S = 5.0, 20.0
 
 
-def _render_digest(scene: tracer.Scene, spp: int | None, seed: int) -> str:
-    return digest_render(tracer.render(scene, spp=spp, seed=seed)).digest
+def _render_digest(scene: tracer.Scene, spp: int | None, seed: int, timeout=None) -> str:
+    return digest_render(tracer.render(scene, spp=spp, seed=seed, timeout=timeout)).digest
+
+
+def _scene_timeout(baseline: dict, name: str) -> float | None:
+    seconds = baseline.get(name, {}).get("seconds")
+    return None if not seconds else SCENE_TIMEOUT_FLOOR_S + SCENE_TIMEOUT_FACTOR * seconds
 
 
 def _conform(baseline: dict, spp: int | None, record: bool) -> tuple[dict, str | None]:
@@ -40,12 +50,16 @@ def _conform(baseline: dict, spp: int | None, record: bool) -> tuple[dict, str |
         paths.sort(key=lambda p: order.index(p.name) if p.name in order else -1)
     for path in paths:
         start, scene = time.perf_counter(), tracer.load_scene(path)
-        digests = [_render_digest(scene, spp, s) for s in (SUITE_SEED, NOISE_SEED)]
-        seen[path.name] = {"digests": digests, "seconds": 0.0}
-        if record or baseline.get(path.name, {}).get("digests") != digests:
-            result = conform_scene(scene, spp=spp)
-            if not result.passed:
-                return seen, f"conform {path.name}: {result.failures[0]}"
+        limit = None if record else _scene_timeout(baseline, path.name)
+        try:
+            digests = [_render_digest(scene, spp, s, limit) for s in (SUITE_SEED, NOISE_SEED)]
+            seen[path.name] = {"digests": digests, "seconds": 0.0}
+            if record or baseline.get(path.name, {}).get("digests") != digests:
+                result = conform_scene(scene, spp=spp, timeout=limit)
+                if not result.passed:
+                    return seen, f"conform {path.name}: {result.failures[0]}"
+        except RenderTimeout:
+            return seen, f"conform {path.name}: over {limit:.0f} s (the unchanged core's x5)"
         seen[path.name]["seconds"] = time.perf_counter() - start
     return seen, None
 
