@@ -2,8 +2,8 @@
 
 The only package that imports Mitsuba: the harness asks it for references
 (`cached_reference`, `render_reference`), the bench's Mitsuba configurations
-(`mitsuba_renders`), ray queries (`MitsubaScene`) and what ran
-(`variant_and_version`).
+(`mitsuba_renders`; their anchor `render_anchor`, without mask AOVs), ray
+queries (`MitsubaScene`) and what ran (`variant_and_version`).
 
 The names below are imported when first asked for (PEP 562), so that
 `reference.key`, which needs no Mitsuba, can be imported where Mitsuba is not
@@ -24,6 +24,8 @@ import importlib
 # Each public name and the module that defines it.
 _HOMES = {
     "REFERENCE_CODE_VERSION": "reference.key",
+    "AnchorRender": "reference.anchor",
+    "render_anchor": "reference.anchor",
     "cache_dir": "reference.cache",
     "cache_key": "reference.cache",
     "cached_reference": "reference.cache",

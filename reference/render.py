@@ -214,6 +214,19 @@ def _on_worker(
     return outcome["value"]
 
 
+def run_passes(
+    mi_scene, seed: int, spp: int, per_pass: int, deadline: tuple[float, float] | None = None
+) -> dict:
+    """Render `spp` samples in passes of `per_pass` on a worker thread (see the module).
+
+    Returns the mean of the passes ("mean", float64 channels), their wall time
+    ("seconds") and the JIT compile time within it ("compile", None off JIT).
+    """
+    return _on_worker(
+        lambda stop: _timed_passes(mi_scene, seed, spp // per_pass, per_pass, stop), deadline
+    )
+
+
 def _masks(channels: np.ndarray, light_count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     kinds = np.zeros(channels.shape[:2], dtype=np.uint8)
     for name in PRIMITIVE_KINDS:
@@ -278,10 +291,7 @@ def render_reference(
     register()
     spp = int(spp or scene.render.spp)
     mi_scene, per_pass = _mitsuba_scene(scene, spp, seed, sampler)
-    timed = _on_worker(
-        lambda stop: _timed_passes(mi_scene, seed, spp // per_pass, per_pass, stop),
-        deadline,
-    )
+    timed = run_passes(mi_scene, seed, spp, per_pass, deadline)
     mean = timed["mean"]
     masks = len(mask_channel_names(len(scene.lights)))
     colour = mean.shape[-1] - masks
