@@ -1,15 +1,20 @@
 """Speed against error: the tracer beside Mitsuba on the benchmark scenes.
 
 For each scene: a converged Mitsuba reference (cached); then the tracer at each
-spp (plain and adaptive) and Mitsuba at the same spp with its independent,
-stratified and multijitter samplers (and its stock `path` integrator where the
-scene has no reflection). Every run is timed warm (median of `REPEATS` rounds
-after a warm-up, more runs per round for the cheapest and more rounds where
-rounds are short; Mitsuba's JIT compilation, paid in the warm-up, is reported
-apart) and compared with the reference (Delta E mean / p99, SSIM). From the
-curves: the throughput at equal spp, and the speed-up at equal error, where the
-time each configuration needs to reach a target Delta E is interpolated on its
-log-log curve.
+spp (plain and adaptive) and Mitsuba at the same spp. Mitsuba's side is its best
+for the same image, the anchor (`reference.anchor`): the plain Whitted
+integrator without mask AOVs, in llvm, the scene loaded optimised, with its
+independent, stratified and multijitter samplers (and its stock `path`
+integrator where the scene has no reflection). The project's conformance
+integrator, which also computes the masks (AOVs), is timed beside it, labelled
+`mitsuba-aov-stratified` and kept out of the anchor's figures
+(`harness.bench_renderers`). Every run is timed warm (median of `REPEATS`
+rounds after a warm-up, more runs per round for the cheapest and more rounds
+where rounds are short; Mitsuba's JIT compilation, paid in the warm-up, is
+reported apart) and compared with the reference (Delta E mean / p99, SSIM).
+From the curves: the throughput at equal spp, and the speed-up at equal error,
+where the time each configuration needs to reach a target Delta E is
+interpolated on its log-log curve.
 
 This file holds what is run; how it is timed is `harness.bench_timing`, what the
 runs say `harness.bench_analysis`, and what is recorded `harness.bench_records`.
@@ -30,6 +35,7 @@ import tracer
 from tracer.plan import SPECIALISATIONS
 
 from .bench_records import REFERENCE_SPP, Run, SceneBench
+from .bench_renderers import RENDERERS
 from .bench_timing import (
     CHEAP_ROUND_SECONDS,
     CURVE_SPAN_SECONDS,
@@ -43,15 +49,9 @@ from .suite import suite_dir
 
 SPPS = (1, 4, 16, 64, 256)
 # The configurations of the curves in the order of the record's runs: the tracer's,
-# then Mitsuba's (`reference.mitsuba_renders`: its samplers, then its stock `path`).
-RUN_ORDER = (
-    "tracer",
-    "tracer-adaptive",
-    "mitsuba-independent",
-    "mitsuba-stratified",
-    "mitsuba-multijitter",
-    "mitsuba-path",
-)
+# then Mitsuba's (`reference.mitsuba_renders`: the anchor with its samplers, its stock
+# `path`, then the AOV integrator).
+RUN_ORDER = tuple(RENDERERS)
 # spp of the whole-process, thread-scaling and dispatch runs.
 PROCESS_SPP = 16
 # Suite scenes (`harness.suite`) on which a specialisation applies (`tracer.plan`),

@@ -15,7 +15,7 @@ REFERENCE_SPP = 4096
 class Run:
     """One configuration at one spp: times and errors against the converged reference."""
 
-    renderer: str  # "tracer", "tracer-adaptive", "mitsuba-<sampler>", "mitsuba-path"
+    renderer: str  # a name of `harness.bench_renderers.RENDERERS`
     spp: int
     mean_spp: float
     seconds: float  # warm: the median of the timed runs

@@ -9,10 +9,13 @@ from .plots import time_error_plot
 def _headlines(scene: dict) -> list[tuple[str, str]]:
     """The figures a reader of the report wants beside a scene's plot."""
     d = scene["derived"]
-    rows = [
-        (f"throughput at {spp} spp, tracer / Mitsuba stratified", f"x{t['ratio']:.2f}")
-        for spp, t in d["throughput"].items()
-    ]
+    rows = []
+    for spp, t in d["throughput"].items():
+        rows.append((f"throughput at {spp} spp, tracer / Mitsuba anchor", f"x{t['ratio']:.2f}"))
+        if t.get("aov_ratio") is not None:
+            rows.append(
+                (f"throughput at {spp} spp, tracer / AOV integrator", f"x{t['aov_ratio']:.2f}")
+            )
     for target, e in d["equal_error"].items():
         s = e["speedup"]
         rows.append(

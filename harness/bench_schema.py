@@ -50,6 +50,9 @@ _THROUGHPUT = Obj(
         "mitsuba_msps": nullable(Num()),
         "ratio": Num(),
         "tracer_mrays_per_s": Num(),
+        "mitsuba_compile_seconds": nullable(Num()),
+        "aov_msps": nullable(Num()),
+        "aov_ratio": nullable(Num()),
     }
 )
 _EQUAL_ERROR = Obj(
@@ -94,6 +97,60 @@ _SPECIALISATION = Obj(
         "same_image": Bool(),
     }
 )
+# One generated scene at one spp (`harness.bench_population.spp_figures`).
+_ROLES = ("tracer", "anchor", "aov")
+_POPULATION_FIGURES = Obj(
+    {
+        "spp": Int(),
+        "sampler": Str(),
+        "seconds": Obj({r: Num() for r in _ROLES}),
+        "msamples_per_second": Obj({r: Num() for r in _ROLES}),
+        "ratio": Num(),
+        "aov_ratio": Num(),
+        "ratio_spread": ListOf(Num(), length=2),
+        "anchor_compile_seconds": nullable(Num()),
+        "anchor_aov_difference": Num(),
+    }
+)
+# A generated scene: its manifest entry (`harness.scenegen`) and its figures per spp.
+_POPULATION_SCENE = Obj(
+    {
+        "file": Str(),
+        "index": Int(),
+        "draw": Int(),
+        "features": ListOf(Str()),
+        "primitives": MapOf(Int()),
+        "triangles": Int(),
+        "lights": Int(),
+        "max_depth": Int(),
+        "size": ListOf(Int(), length=2),
+        "spp": Int(),
+        "meshes": ListOf(Str()),
+        "figures": ListOf(_POPULATION_FIGURES),
+    }
+)
+_POPULATION_SUMMARY = Obj(
+    {
+        "scenes": Int(),
+        "median_ratio": Num(),
+        "worst_ratio": Num(),
+        "worst_scene": Str(),
+        "worst_spread": ListOf(Num(), length=2),
+        "median_aov_ratio": Num(),
+        "worst_aov_ratio": Num(),
+    }
+)
+_POPULATION = Obj(
+    {
+        "seed": Int(),
+        "seed_text": Str(),
+        "profile": Str(),
+        "count": Int(),
+        "spps": ListOf(Int()),
+        "scenes": ListOf(_POPULATION_SCENE),
+        "summary": MapOf(_POPULATION_SUMMARY),
+    }
+)
 # The whole file, schema, version and kind first (they are checked first).
 BENCH_SHAPE = Obj(
     {
@@ -110,6 +167,8 @@ BENCH_SHAPE = Obj(
                 "targets": ListOf(Num()),
                 "scenes": ListOf(_SCENE),
                 "specialisations": ListOf(_SPECIALISATION),
+                "renderers": MapOf(Str()),
+                "population": nullable(_POPULATION),
             }
         ),
     }

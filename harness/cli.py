@@ -207,6 +207,14 @@ def _add_bench(sub) -> None:
     )
     p.add_argument("--json", help="write the results JSON to this file")
     p.add_argument("--report", help="write bench.json into this folder (for conform --bench)")
+    p.add_argument(
+        "--generate",
+        type=int,
+        metavar="N",
+        help="also time N scenes drawn by the scene generator (profile bench), at --spp"
+        " (default 16): figures per scene, median and worst",
+    )
+    p.add_argument("--seed", type=int, help="the population's seed (default: drawn, printed)")
 
 
 def _add_refs(sub) -> None:
@@ -380,10 +388,20 @@ def _dispatch(args: argparse.Namespace) -> int:
         return EXIT_OK
     if args.command == "bench":
         from .bench import REFERENCE_SPP, SPPS
+        from .bench_population import POPULATION_SPP
         from .commands.bench import run_bench
 
         reference_spp = REFERENCE_SPP if args.reference_spp is None else args.reference_spp
-        run_bench(args.scenes, args.spp or SPPS, args.json, args.report, reference_spp)
+        run_bench(
+            args.scenes,
+            args.spp or SPPS,
+            args.json,
+            args.report,
+            reference_spp,
+            generate=args.generate,
+            seed=args.seed,
+            population_spps=args.spp or (POPULATION_SPP,),
+        )
         return EXIT_OK
     if args.command == "export":
         from .commands.export import export

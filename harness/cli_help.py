@@ -54,6 +54,7 @@ EPILOGS = {
         [
             "tracer bench",
             "tracer bench scenes/blend.toml --spp 1 4 --reference-spp 64 --json b.json",
+            "tracer bench scenes/bench/showcase-640.toml --generate 20 --seed 7 --spp 16",
         ],
         "0 measured",
     ),

@@ -33,7 +33,9 @@ if TYPE_CHECKING:
     from .output_file import OutputFile
 
 SCHEMA = "whitted-harness-results"
-SCHEMA_VERSION = 1
+# 2: a bench's Mitsuba runs are the anchor (plain Whitted, no AOVs) and, apart, the
+# AOV integrator (`renderers`, throughput `aov_*`); a generated `population`.
+SCHEMA_VERSION = 2
 
 
 def _cpu_model() -> str:

@@ -2,8 +2,9 @@
 
 The only package that imports Mitsuba: the harness asks it for references
 (`cached_reference`, `render_reference`), the bench's Mitsuba configurations
-(`mitsuba_renders`; their anchor `render_anchor`, without mask AOVs), ray
-queries (`MitsubaScene`) and what ran (`variant_and_version`).
+(`mitsuba_renders`, `anchor_render`, `aov_render`; the anchor `render_anchor`,
+without mask AOVs), ray queries (`MitsubaScene`) and what ran
+(`variant_and_version`).
 
 The names below are imported when first asked for (PEP 562), so that
 `reference.key`, which needs no Mitsuba, can be imported where Mitsuba is not
@@ -42,6 +43,8 @@ _HOMES = {
     "choose_variant": "reference.variant",
     "variant_and_version": "reference.variant",
     "mitsuba_renders": "reference.bench_renders",
+    "anchor_render": "reference.bench_renders",
+    "aov_render": "reference.bench_renders",
     "MitsubaScene": "reference.ray_queries",
 }
 # Names that differ from the defining module's own.

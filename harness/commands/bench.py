@@ -12,7 +12,9 @@ from tracer.outputs import scene_inputs
 
 from ..bench import REFERENCE_SPP, SPPS, bench_scene, specialisation_runs
 from ..bench_analysis import TARGET_ERRORS
+from ..bench_population import POPULATION_PROFILE, POPULATION_SPP, run_population, summary_lines
 from ..bench_records import bench_record_scene
+from ..bench_renderers import AOV_RENDERER, RENDERERS
 from ..cpu_steal import cpu_ticks, steal_fraction
 from ..errors import UsageError
 from ..output_dir import OutputFolder, claim_folder
@@ -26,19 +28,25 @@ JSON_WRITER = "tracer bench --json"
 REPORT_WRITER = "tracer bench --report"
 
 
+def _run_line(r: dict) -> str:
+    return (
+        f"  {r['renderer']:22s} {r['spp']:5d} {r['mean_spp']:8.1f} {r['seconds']:8.3f}"
+        f" {r['msamples_per_second']:8.1f} {r['delta_e_mean']:8.4f} {r['delta_e_p99']:7.3f}"
+        f" {r['ssim']:8.5f}"
+    )
+
+
 def _print_scene(record: dict) -> None:
     print(f"\n{quote(record['path'])} ({record['size'][0]}x{record['size'][1]})")
     print(f"  {'renderer':22s} {'spp':>5s} {'mean spp':>8s} {'time s':>8s} {'Msamp/s':>8s}"
           f" {'dE mean':>8s} {'dE p99':>7s} {'SSIM':>8s}")  # fmt: skip
     for r in record["runs"]:
-        print(
-            f"  {r['renderer']:22s} {r['spp']:5d} {r['mean_spp']:8.1f} {r['seconds']:8.3f}"
-            f" {r['msamples_per_second']:8.1f} {r['delta_e_mean']:8.4f} {r['delta_e_p99']:7.3f}"
-            f" {r['ssim']:8.5f}"
-        )
+        if r["renderer"] != AOV_RENDERER:  # in its own table below
+            print(_run_line(r))
+    _print_aov(record)
     d = record["derived"]
     for spp, t in d["throughput"].items():
-        print(f"  throughput at {spp} spp: tracer/Mitsuba-stratified x{t['ratio']:.2f}")
+        print(f"  throughput at {spp} spp: {_throughput_text(t)}")
     for target, e in d["equal_error"].items():
         s = e["speedup"]
         text = f"x{s:.1f} ({e['fastest_tracer']} vs {e['fastest_mitsuba']})" if s else "not reached"
@@ -57,7 +65,29 @@ def _print_scene(record: dict) -> None:
             f" dE mean {n['delta_e_mean']:.4f}, p99 {n['delta_e_p99']:.3f}"
         )
     p = record["process_seconds"]
-    print(f"  whole process at 16 spp: tracer {p['tracer']:.2f} s, Mitsuba {p['mitsuba']:.2f} s")
+    print(
+        f"  whole process at 16 spp: tracer {p['tracer']:.2f} s, Mitsuba {p['mitsuba']:.2f} s"
+        " (`tracer render --renderer mitsuba`: the AOV integrator)"
+    )
+
+
+def _throughput_text(t: dict) -> str:
+    """The tracer against the anchor, its compile time apart, and against the AOV integrator."""
+    text = f"tracer/Mitsuba anchor (plain Whitted, stratified) x{t['ratio']:.2f}"
+    if t.get("mitsuba_compile_seconds") is not None:
+        # Code generation and LLVM in the warm-up; near 0 where Dr.Jit's kernel cache held it.
+        text += f" (anchor's JIT compile {t['mitsuba_compile_seconds']:.2f} s, apart)"
+    if t.get("aov_ratio") is not None:
+        text += f"; tracer/AOV integrator x{t['aov_ratio']:.2f}"
+    return text
+
+
+def _print_aov(record: dict) -> None:
+    runs = [r for r in record["runs"] if r["renderer"] == AOV_RENDERER]
+    if runs:
+        print(f"  {RENDERERS[AOV_RENDERER]}:")
+    for r in runs:
+        print(_run_line(r))
 
 
 def _print_specialisations(rows: list[dict]) -> None:
@@ -84,6 +114,15 @@ def _claim_outputs(
     return folder, json_out
 
 
+def _check_population(generate: int | None, seed: int | None) -> None:
+    if generate is not None and generate < 1:
+        raise UsageError(f"--generate: expected at least 1 scene, got {generate}")
+    if seed is not None and generate is None:
+        raise UsageError("--seed: only with --generate N (the population's seed)")
+    if seed is not None and seed < 0:
+        raise UsageError(f"--seed: expected an integer >= 0, got {seed}")
+
+
 def run_bench(
     scenes: Sequence[str | Path] = (),
     spps: Sequence[int] = SPPS,
@@ -91,17 +130,24 @@ def run_bench(
     report: str | Path | None = None,
     reference_spp: int = REFERENCE_SPP,
     specialisations: bool | None = None,
+    generate: int | None = None,
+    seed: int | None = None,
+    population_spps: Sequence[int] = (POPULATION_SPP,),
+    profile: str = POPULATION_PROFILE,
 ) -> dict:
     """Benchmark `scenes` (default: the suite's bench/, `harness.suite`), print the tables,
     write the JSON. The specialisations (`specialisation_runs`) are timed on suite scenes
     of their own; `specialisations` None times them only when no scene is named, so
-    `tracer bench SCENE` times that scene only.
+    `tracer bench SCENE` times that scene only. With `generate`, a population of that
+    many generated scenes of `seed` (drawn and printed when None) is timed after them
+    at `population_spps` (`harness.bench_population`).
     """
     if specialisations is None:
         specialisations = not scenes
-    for spp in spps:
+    for spp in (*spps, *population_spps):
         check_spp(spp)
     check_spp(reference_spp, "--reference-spp")
+    _check_population(generate, seed)
     paths = [Path(p) for p in scenes] or sorted(bench_dir().glob("*.toml"))
     for p in paths:
         if not p.is_file():
@@ -115,6 +161,11 @@ def run_bench(
         _print_scene(records[-1])
     rows = specialisation_runs() if specialisations else []
     _print_specialisations(rows)
+    population = None
+    if generate is not None:
+        print()
+        population = run_population(generate, seed, population_spps, profile)
+        print("\n".join(summary_lines(population)))
     steal = steal_fraction(ticks)
     if steal is not None:
         print(f"CPU time taken by the host during the bench (steal): {steal:.0%}")
@@ -133,6 +184,8 @@ def run_bench(
             "targets": list(TARGET_ERRORS),
             "scenes": records,
             "specialisations": rows,
+            "renderers": dict(RENDERERS),
+            "population": population,
         },
     }
     record = finite_json(record)

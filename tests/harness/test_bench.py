@@ -6,6 +6,7 @@ import pytest
 
 from harness.bench_analysis import derived, time_to_error
 from harness.bench_records import Run, SceneBench
+from harness.bench_renderers import AOV_RENDERER
 from harness.bench_report import bench_plots
 from harness.bench_timing import interleaved
 from harness.cpu_steal import CpuTicks, steal_fraction
@@ -51,6 +52,26 @@ def test_derived_ratios_name_the_fastest_configurations():
     assert e["speedup"] == pytest.approx(10.0)
     assert d["thread_scaling"] == pytest.approx(1.8)
     assert d["virtual_over_kind"] == pytest.approx(1.25)
+
+
+def test_the_aov_integrator_is_shown_apart_and_never_taken_for_the_anchor():
+    bench = SceneBench("s.toml", "s", 10, 10, False)
+    # The AOV integrator made-up faster than the anchor: were it taken for Mitsuba's
+    # best, it would be the fastest Mitsuba at equal error and the ratio's denominator.
+    bench.runs = (
+        power_law("tracer", 0.01, 0.1)
+        + power_law("mitsuba-stratified", 0.03, 0.1)
+        + power_law(AOV_RENDERER, 0.002, 0.1)
+    )
+    d = derived(bench)
+    t = d["throughput"][16]
+    assert t["ratio"] == pytest.approx(3.0) and t["aov_ratio"] == pytest.approx(0.2)
+    assert t["mitsuba_msps"] == pytest.approx(16 * 100 / 0.48 / 1e6)
+    e = d["equal_error"]["0.005"]
+    assert e["fastest_mitsuba"] == "mitsuba-stratified" and e["speedup"] == pytest.approx(3.0)
+    assert e["times"][AOV_RENDERER] is not None  # timed and kept, apart
+    bench.runs = [r for r in bench.runs if r.renderer != AOV_RENDERER]
+    assert derived(bench)["throughput"][16]["aov_ratio"] is None  # none run: none claimed
 
 
 def test_interleaved_warms_up_then_alternates_and_keeps_the_results():
@@ -143,6 +164,7 @@ def test_steal_fraction_is_the_stolen_share_of_the_ticks_between_readings():
 def test_report_shows_headlines_and_specialisations(tmp_path):
     bench = SceneBench("s.toml", "Made-up <scene>", 10, 10, False)
     bench.runs = power_law("tracer", 0.01, 0.5) + power_law("mitsuba-stratified", 0.03, 0.5)
+    bench.runs += power_law(AOV_RENDERER, 0.06, 0.5)
     bench.dispatch_seconds = {"kind": 1.0, "virtual": 1.1}
     scene = {"title": bench.title, "runs": [r.__dict__ for r in bench.runs]}
     scene["derived"] = derived(bench)
@@ -159,7 +181,8 @@ def test_report_shows_headlines_and_specialisations(tmp_path):
     }
     record = {"bench": {"scenes": [scene], "specialisations": [special]}}
     headlines = dict(bench_plots(record)[0]["headlines"])
-    assert headlines["throughput at 16 spp, tracer / Mitsuba stratified"] == "x3.00"
+    assert headlines["throughput at 16 spp, tracer / Mitsuba anchor"] == "x3.00"
+    assert headlines["throughput at 16 spp, tracer / AOV integrator"] == "x6.00"
     assert headlines["virtual dispatch / dispatch by kind (time)"] == "x1.100"
     suite, conform = synthetic_suite()
     html = render_html(build_report(suite, conform, tmp_path, bench=record))
