@@ -87,7 +87,7 @@ class Stages:
                 capture_output=True,
                 text=True,
                 timeout=timeout,
-                cwd=self.work,
+                cwd=REPO if stage == "unit" else self.work,  # as pytest runs them
                 env=env,
             )
         except subprocess.TimeoutExpired:

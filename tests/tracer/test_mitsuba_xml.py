@@ -278,10 +278,10 @@ def test_an_include_must_be_a_regular_file(tmp_path):
 def test_load_dict_takes_the_toml_tree():
     import tomllib
 
-    text = (Path(__file__).parents[2] / "scenes" / "sphere-one-light.toml").read_text()
-    tree = tomllib.loads(text)
-    from_dict = tracer.load_dict(tree, path=Path("scenes") / "x.toml")
-    from_file = tracer.load_scene("scenes/sphere-one-light.toml")
+    scenes = Path(__file__).parents[2] / "scenes"
+    tree = tomllib.loads((scenes / "sphere-one-light.toml").read_text())
+    from_dict = tracer.load_dict(tree, path=scenes / "x.toml")
+    from_file = tracer.load_scene(scenes / "sphere-one-light.toml")
     assert from_dict.camera == from_file.camera and from_dict.objects == from_file.objects
     assert from_dict.materials == from_file.materials and from_dict.lights == from_file.lights
     tree["camera"]["fov"] = 200
