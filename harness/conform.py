@@ -6,6 +6,10 @@ reflections) is judged inside the union of both renderers' masks, so a failure
 names the feature that broke; a declared feature whose mask is empty in either
 renderer fails. A feature passes the suite only when every scene that
 declares it passes it.
+
+FLIP (LDR, `harness.flip`) is measured once per scene on the judged pair and
+reported for the image and inside each feature's mask; it gates only a scene
+whose `[gate]` sets `flip_max`, and then the whole image's mean alone.
 """
 
 from __future__ import annotations
@@ -155,7 +159,17 @@ class Judge:
         failures = [bias.describe(self.limits.bias_max)] if bias.failed else []
         if excess.failed:
             failures.append(excess.describe(metrics.delta_e_mean, predicted.delta_e_mean, margin))
+        if mask is None:
+            failures += self.flip_failures(metrics)
         return metrics, predicted, bias, excess, failures
+
+    def flip_failures(self, metrics: Metrics) -> list[str]:
+        """The whole image's FLIP gate, where the scene sets one: a fixed limit with no
+        noise model, so it judges the image, never a small mask."""
+        limit = self.limits.flip_max
+        if limit is None or metrics.flip <= limit:
+            return []
+        return [f"FLIP mean {metrics.flip:.4f} exceeds the gate of {limit:g}"]
 
 
 def _judge_feature(feature: str, j: Judge) -> FeatureVerdict:
@@ -297,7 +311,7 @@ def conform_scene(
         with time_budget(left()):
             theirs, about = _reference_estimate(scene, halves, variant, refresh)
     exposure = scene.gate.exposure
-    maps = compare_images(mine.image, theirs.image, exposure)
+    maps = compare_images(mine.image, theirs.image, exposure, flip=True)
     predicted = predicted_maps(mine.pair, theirs.pair, exposure)
     j = Judge(mine, theirs, maps, predicted, limits_for(scene.gate))
     overall, overall_predicted, overall_bias, overall_excess, image_failures = j.judge(None)
@@ -312,6 +326,7 @@ def conform_scene(
             "reference": theirs.image,
             "delta_e": maps.delta_e.astype(np.float32),
             "ssim": maps.ssim.astype(np.float32),
+            "flip": maps.flip.astype(np.float32),
         }
     return SceneResult(
         path=str(scene.path),
@@ -355,7 +370,7 @@ def error_result(
         h, w = scene.camera.height, scene.camera.width
         black = np.zeros((h, w, 3), dtype=np.float32)
         images = {"tracer": black, "reference": black}
-        images |= {m: np.zeros((h, w), dtype=np.float32) for m in ("delta_e", "ssim")}
+        images |= {m: np.zeros((h, w), dtype=np.float32) for m in ("delta_e", "ssim", "flip")}
     return SceneResult(
         path=str(scene.path),
         title=scene.info.title,

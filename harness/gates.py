@@ -25,6 +25,8 @@ class Limits:
     delta_e_mean_max: float = DEFAULT_DELTA_E_MEAN_MAX
     delta_e_p99_max: float = DEFAULT_DELTA_E_P99_MAX
     bias_max: float = BIAS_REL_MAX  # mean relative bias inside a mask (harness.noise_gate)
+    # The whole image's mean LDR-FLIP at most this; None (the default): FLIP gates nothing.
+    flip_max: float | None = None
     reason: str | None = None  # why a scene overrides the defaults
 
     def as_dict(self) -> dict:
@@ -61,5 +63,6 @@ def limits_for(gate: SceneGate) -> Limits:
             DEFAULT_DELTA_E_P99_MAX if gate.delta_e_p99_max is None else gate.delta_e_p99_max
         ),
         bias_max=BIAS_REL_MAX if gate.bias_max is None else gate.bias_max,
+        flip_max=gate.flip_max,
         reason=gate.reason,
     )

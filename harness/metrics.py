@@ -7,17 +7,23 @@
   of 1 or 2 pixels a side (then SSIM is the luminance term alone).
 - Delta E: colour-science CIEDE2000 on linear sRGB clipped to [0, 1], converted
   to XYZ (D65) and then to Lab.
+- FLIP (`harness.flip`, on request): LDR-FLIP on the same sRGB-encoded, clipped
+  images as SSIM, at `flip.DEFAULT_PPD` pixels per degree; the second image is
+  its reference.
 Both images are first multiplied by the scene's exposure.
 """
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
 from tracer.image_io import srgb_encode
+
+from .flip import flip_map
 
 # A pixel "clips" when a channel exceeds 1 after exposure; more than this
 # fraction of clipped pixels hides brightness errors, so the scene gets a warning.
@@ -28,13 +34,15 @@ SSIM_WINDOW = 7
 
 @dataclass(frozen=True)
 class Metrics:
-    """SSIM (mean of the map) and CIEDE2000 statistics over a set of pixels."""
+    """SSIM (mean of the map), CIEDE2000 statistics and the mean FLIP over a set of
+    pixels; `flip` is NaN where no FLIP map was computed (or the set is empty)."""
 
     pixels: int
     ssim: float
     delta_e_mean: float
     delta_e_p99: float
     delta_e_max: float
+    flip: float = math.nan
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -42,11 +50,12 @@ class Metrics:
 
 @dataclass(frozen=True, eq=False)
 class ComparisonMaps:
-    """Per-pixel maps of one comparison: (H, W) SSIM and Delta E."""
+    """Per-pixel maps of one comparison: (H, W) SSIM, Delta E and, when asked, FLIP."""
 
     ssim: np.ndarray
     delta_e: np.ndarray
     clipped_fraction: tuple[float, float]  # of the two images, after exposure
+    flip: np.ndarray | None = None  # None where FLIP was not computed
 
     def metrics(self, mask: np.ndarray | None = None) -> Metrics:
         """The statistics over `mask` (all pixels when None); NaN on an empty mask."""
@@ -55,12 +64,16 @@ class ComparisonMaps:
         if de.size == 0:
             nan = float("nan")
             return Metrics(0, nan, nan, nan, nan)
+        flip = math.nan
+        if self.flip is not None:
+            flip = float((self.flip if mask is None else self.flip[mask]).mean())
         return Metrics(
             pixels=int(de.size),
             ssim=float(ssim.mean()),
             delta_e_mean=float(de.mean()),
             delta_e_p99=float(np.percentile(de, 99)),
             delta_e_max=float(de.max()),
+            flip=flip,
         )
 
 
@@ -124,10 +137,14 @@ def clipped_fraction(image: np.ndarray, exposure: float = 1.0) -> float:
     return float((np.asarray(image) * exposure > 1.0).any(axis=2).mean())
 
 
-def compare_images(a: np.ndarray, b: np.ndarray, exposure: float = 1.0) -> ComparisonMaps:
-    """The SSIM and Delta E maps of two linear (H, W, 3) images."""
+def compare_images(
+    a: np.ndarray, b: np.ndarray, exposure: float = 1.0, flip: bool = False
+) -> ComparisonMaps:
+    """The SSIM and Delta E maps of two linear (H, W, 3) images, and with `flip` their
+    LDR-FLIP map (`b` its reference)."""
     return ComparisonMaps(
         ssim=ssim_map(a, b, exposure),
         delta_e=delta_e_map(a, b, exposure),
         clipped_fraction=(clipped_fraction(a, exposure), clipped_fraction(b, exposure)),
+        flip=flip_map(a, b, exposure) if flip else None,
     )

@@ -42,6 +42,7 @@ checked from PLY headers and while an OBJ streams, before the data is held.
 |               | mesh file    | .obj/.ply in the scene's folder |     |
 |               | mesh transform | 4 rows of 4 numbers, affine, invertible | none |
 | [gate]        | ssim_min, delta_e_mean_max, delta_e_p99_max, bias_max, exposure, reason | |
+|               | flip_max     | [0, 1]; a gate only where given, no reason needed | none |
 """
 
 from __future__ import annotations
@@ -111,6 +112,7 @@ _GATE_KEYS = (
     "delta_e_mean_max",
     "delta_e_p99_max",
     "bias_max",
+    "flip_max",
     "exposure",
     "reason",
 )
@@ -548,9 +550,11 @@ def _gate(ctx: _Ctx, table: dict[str, Any]) -> Gate:
         delta_e_mean_max=_get(table, ctx, "delta_e_mean_max", nonneg, None),
         delta_e_p99_max=_get(table, ctx, "delta_e_p99_max", nonneg, None),
         bias_max=_get(table, ctx, "bias_max", nonneg, None),
+        flip_max=_get(table, ctx, "flip_max", unit, None),
         exposure=_get(table, ctx, "exposure", lambda c, v: _positive(c, v, 1e9), 1.0),
         reason=_get(table, ctx, "reason", _string, None),
     )
+    # `flip_max` only adds a gate (there is no default to loosen), so it needs no reason.
     overrides = any(
         k in table for k in ("ssim_min", "delta_e_mean_max", "delta_e_p99_max", "bias_max")
     )

@@ -143,6 +143,7 @@ class Gate:
     delta_e_mean_max: float | None = None
     delta_e_p99_max: float | None = None
     bias_max: float | None = None  # largest mean relative bias inside a mask
+    flip_max: float | None = None  # largest mean FLIP of the image; None: no FLIP gate
     exposure: float = 1.0
     reason: str | None = None
 

@@ -20,7 +20,7 @@ from tracer.scene import Gate
 
 # Figures well inside every default limit.
 GOOD = Metrics(pixels=100, ssim=0.9999, delta_e_mean=0.01, delta_e_p99=0.5, delta_e_max=3.0)
-LIMITS = ("ssim_min", "delta_e_mean_max", "delta_e_p99_max", "bias_max")
+LIMITS = ("ssim_min", "delta_e_mean_max", "delta_e_p99_max", "bias_max", "flip_max")
 
 
 def test_figures_inside_the_limits_pass_and_each_limit_itself_passes():
@@ -69,6 +69,7 @@ def test_a_scene_without_overrides_gets_the_suite_defaults():
         DEFAULT_DELTA_E_P99_MAX,
     )
     assert limits.bias_max == BIAS_REL_MAX and limits.reason is None
+    assert limits.flip_max is None  # no FLIP gate unless the scene asks
 
 
 @pytest.mark.parametrize("limit", LIMITS)
@@ -84,5 +85,6 @@ def test_as_dict_holds_every_limit_and_the_reason():
         "delta_e_mean_max": DEFAULT_DELTA_E_MEAN_MAX,
         "delta_e_p99_max": DEFAULT_DELTA_E_P99_MAX,
         "bias_max": BIAS_REL_MAX,
+        "flip_max": None,
         "reason": "r",
     }

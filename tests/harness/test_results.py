@@ -23,7 +23,9 @@ from harness.results import (
 from harness.scene_ids import scene_ids
 
 NAN = math.nan
-FIGURES = Metrics(pixels=12, ssim=0.9995, delta_e_mean=0.01, delta_e_p99=0.2, delta_e_max=1.0)
+FIGURES = Metrics(
+    pixels=12, ssim=0.9995, delta_e_mean=0.01, delta_e_p99=0.2, delta_e_max=1.0, flip=0.003
+)
 EMPTY = Metrics(pixels=0, ssim=NAN, delta_e_mean=NAN, delta_e_p99=NAN, delta_e_max=NAN)
 PATHS = [f"/suite/{n}.toml" for n in ("first", "second", "third")]
 

@@ -131,6 +131,13 @@ CASES = [
         "gate.reason",
         "reason",
     ),
+    (
+        "flip_max above 1",
+        "[materials.m]",
+        "[gate]\nflip_max = 1.5\n[materials.m]",
+        "gate.flip_max",
+        "[0, 1]",
+    ),
     ("wrong version", 'title = "t"', 'title = "t"\nversion = 2', "scene.version", "expected 1"),
 ]
 
@@ -303,3 +310,11 @@ def test_unclosed_strings_keep_the_bounds_check_linear_and_the_text_before_check
         load(GOOD + lines)
     with pytest.raises(tracer.SceneError, match="5 dotted parts"):
         load(GOOD + "[materials.q]\nb.c.d.e.f = 1\nx = 'unclosed\n")
+
+
+def test_flip_max_is_read_needs_no_reason_and_is_none_when_absent():
+    """It only adds a gate, so unlike the overrides it asks for no reason."""
+    assert load(GOOD).gate.flip_max is None
+    scene = load(GOOD.replace("[materials.m]", "[gate]\nflip_max = 0.02\n[materials.m]", 1))
+    assert scene.gate.flip_max == 0.02
+    assert scene.gate.reason is None
