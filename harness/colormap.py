@@ -1,4 +1,4 @@
-"""False-colour maps for the report: Delta E heatmaps and SSIM maps, as 8-bit RGB."""
+"""False-colour maps for the report: Delta E heatmaps, SSIM and FLIP maps, as 8-bit RGB."""
 
 from __future__ import annotations
 
@@ -40,6 +40,11 @@ def delta_e_heatmap(delta_e: np.ndarray) -> np.ndarray:
 def ssim_heatmap(ssim: np.ndarray) -> np.ndarray:
     """1 (identical) is dark; lower similarity glows."""
     return ramp((1.0 - ssim) / (1.0 - SSIM_SCALE_MIN))
+
+
+def flip_heatmap(flip: np.ndarray) -> np.ndarray:
+    """FLIP over its whole range, 0 (no visible difference) dark to 1 bright."""
+    return ramp(flip)
 
 
 def colour_bar(width: int = 256, height: int = 12) -> np.ndarray:

@@ -2,8 +2,8 @@
 
 `write_report` turns a conformance run into a folder: index.html (one page, no
 network, a little plain JavaScript for the slider, filters and keys),
-results.json, and images/ with each scene's two renders, its Delta E and SSIM
-maps and a zoom on its worst region, named by the scene's id
+results.json, and images/ with each scene's two renders, its Delta E, SSIM
+and FLIP maps and a zoom on its worst region, named by the scene's id
 (`harness.scene_ids`). The folder is a claimed output folder
 (`harness.output_dir`): files of others in it are refused, never replaced, and
 each file is written atomically.
@@ -34,9 +34,11 @@ from .colormap import (
     SSIM_SCALE_MIN,
     colour_bar,
     delta_e_heatmap,
+    flip_heatmap,
     ssim_heatmap,
 )
 from .conform import SceneResult, SuiteResult
+from .flip import DEFAULT_PPD
 from .output_dir import OutputFolder, claim_folder
 from .report_data import MatrixCell, MetricRow, Report, ScenePage
 from .report_inputs import ReportInputs
@@ -106,6 +108,7 @@ def _scene_page(s: SceneResult, scene_id: str, images_dir: Path) -> ScenePage:
         **renders,
         "delta_e": delta_e_heatmap(s.images["delta_e"]),
         "ssim": ssim_heatmap(s.images["ssim"]),
+        "flip": flip_heatmap(s.images["flip"]),
         "zoom_tracer": _zoom(renders["tracer"], region),
         "zoom_reference": _zoom(renders["reference"], region),
     }
@@ -187,6 +190,7 @@ def build_report(
         colour_bar=f"data:image/png;base64,{bar}",
         delta_e_scale_max=DELTA_E_SCALE_MAX,
         ssim_scale_min=SSIM_SCALE_MIN,
+        flip_ppd=DEFAULT_PPD,
         bench=_bench_plots(bench),
         bench_specialisations=bench["bench"]["specialisations"] if bench else None,
         hard_cases=hard_cases,

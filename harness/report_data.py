@@ -16,6 +16,7 @@ class MetricRow:
     delta_e_mean: float | None
     delta_e_p99: float | None
     delta_e_max: float | None
+    flip: float | None = None  # mean LDR-FLIP
     failures: tuple[str, ...] = ()
 
 
@@ -69,6 +70,7 @@ class Report:
     colour_bar: str
     delta_e_scale_max: float
     ssim_scale_min: float
+    flip_ppd: float  # FLIP's viewing condition, pixels per degree
     # The other inputs, each None when not run (no file named; `harness.report_inputs`).
     bench: list[dict] | None = None  # per bench scene: plot (harness.plots) and headlines
     bench_specialisations: list[dict] | None = None  # on/off timings

@@ -34,7 +34,7 @@ def scene_result(
     b = a.copy()
     if broken:
         b[5:15, 10:20] *= 1.5
-    maps = compare_images(a, b)
+    maps = compare_images(a, b, flip=True)
     limits = Limits()
     overall = maps.metrics()
     failures = tuple(f"image: {f}" for f in limits.failures(overall))
@@ -63,6 +63,7 @@ def scene_result(
             "reference": b,
             "delta_e": maps.delta_e.astype(np.float32),
             "ssim": maps.ssim.astype(np.float32),
+            "flip": maps.flip.astype(np.float32),
         },
     )
 

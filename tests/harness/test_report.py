@@ -3,7 +3,9 @@
 import json
 
 import numpy as np
+from PIL import Image
 
+from harness.colormap import ramp
 from harness.report import build_report, render_html, worst_region, write_report
 from harness.results import SCHEMA, SCHEMA_VERSION
 
@@ -92,3 +94,19 @@ def test_the_page_names_no_network_resource(tmp_path):
     refs = re.findall(r'(?:src|href)="([^"]*)"', html)
     assert refs and all(r.startswith(("images/", "data:", "#")) for r in refs), refs
     assert "http://" not in html and "https://" not in html and "//cdn" not in html
+
+
+def test_each_scene_page_shows_its_flip_map_beside_delta_e_and_ssim(tmp_path):
+    suite, record = synthetic_suite()
+    index = write_report(suite, record, tmp_path / "report")
+    html = index.read_text()
+    for s, page in zip(suite.scenes, record["scenes"], strict=True):
+        flip_png = index.parent / "images" / f"{page['id']}.flip.png"
+        shown = np.asarray(Image.open(flip_png).convert("RGB"))
+        assert (shown == ramp(s.images["flip"])).all()  # the scene's own map, not a stand-in
+        assert f'src="images/{flip_png.name}"' in html
+    assert html.count('alt="FLIP map"') == len(suite.scenes)
+    assert "LDR-FLIP, 67 ppd" in html
+    # The broken scene's planted difference shows in its FLIP figure.
+    good, bad = (s.overall.flip for s in suite.scenes)
+    assert good == 0.0 < bad

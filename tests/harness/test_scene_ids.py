@@ -26,7 +26,7 @@ def test_scenes_of_one_slug_get_their_own_images_and_html_ids(tmp_path):
     html = write_report(suite, record, out).read_text()
     ids = re.findall(r'<section class="scene [a-z]+" id="([^"]+)"', html)
     assert len(ids) == len(SAME_SLUG) == len(set(ids))
-    assert len(list((out / "images").iterdir())) == 6 * len(SAME_SLUG)  # 6 pictures a scene
+    assert len(list((out / "images").iterdir())) == 7 * len(SAME_SLUG)  # 7 pictures a scene
     results = json.loads((out / "results.json").read_text())
     assert [s["id"] for s in results["scenes"]] == ids
     for scene_id in ids:  # each scene's permalink and images carry its own id
