@@ -1,6 +1,6 @@
 """What `tracer compare` measures: per-pixel maps of two images and their figures.
 
-SSIM and Delta E are `harness.metrics`' (DESIGN.md), FLIP is `harness.flip`'s;
+SSIM and Delta E are `harness.metrics`' (docs/compare.md), FLIP is `harness.flip`'s;
 the absolute error is |A - B| of the linear images after the exposure, per
 channel. The second image is the reference (FLIP is not symmetric).
 """

@@ -10,7 +10,7 @@ from tracer.scene import Gate as SceneGate
 from .metrics import Metrics
 from .noise_gate import BIAS_REL_MAX
 
-# The suite's default gates (DESIGN.md). Calibration at 320x240: two Mitsuba
+# The suite's default gates (docs/gates.md). Calibration at 320x240: two Mitsuba
 # renders at 1024 spp with different seeds differ by Delta E mean 0.002 and p99
 # 0.05; lights 1% too bright give Delta E mean 0.13 but SSIM 0.99999; a
 # half-pixel camera shift gives SSIM 0.990. Neither metric alone is a gate.

@@ -1,4 +1,4 @@
-"""Image comparison metrics, exactly as DESIGN.md defines them.
+"""Image comparison metrics, as docs/compare.md defines them.
 
 - SSIM: scikit-image `structural_similarity` on sRGB-encoded images clipped to
   [0, 1], `channel_axis=2`, `data_range=1`; the full map is kept so that it
@@ -28,7 +28,7 @@ from .flip import flip_map
 # A pixel "clips" when a channel exceeds 1 after exposure; more than this
 # fraction of clipped pixels hides brightness errors, so the scene gets a warning.
 CLIP_WARNING_FRACTION = 0.01
-# SSIM's window side (DESIGN.md: scikit-image's default 7 x 7).
+# SSIM's window side: scikit-image's default 7 x 7 (docs/compare.md).
 SSIM_WINDOW = 7
 
 
@@ -83,7 +83,7 @@ def _check_pair(a: np.ndarray, b: np.ndarray) -> None:
 
 
 def ssim_window(height: int, width: int) -> int:
-    """SSIM's window side: 7 (DESIGN.md), or for an image narrower than that in either
+    """SSIM's window side: 7 (docs/compare.md), or for an image narrower than that in either
     direction the largest odd size that fits it (5, 3, or 1 for images of 1 or 2 pixels)."""
     smallest = min(height, width, SSIM_WINDOW)
     return smallest if smallest % 2 else smallest - 1

@@ -1,8 +1,8 @@
-"""A brute-force float64 oracle of DESIGN.md's model: a third opinion beside the tracer and Mitsuba.
+"""A brute-force float64 oracle of the model: a third opinion beside the tracer and Mitsuba.
 
-Written from the text of DESIGN.md ("The model (both renderers compute exactly
-this)") alone, in vectorized numpy, importing nothing from `tracer._core`: the
-Python scene model (`tracer.scene`) only tells it what the scene contains.
+Written from the model's text alone (docs/scene-format.md, "The model"), in
+vectorized numpy, importing nothing from `tracer._core`: the Python scene model
+(`tracer.scene`) only tells it what the scene contains.
 
 Brute force
 -----------
@@ -46,9 +46,10 @@ is 0 there anyway.
 Camera and pixels
 -----------------
 A pinhole at `position`, forward f = unit(look_at - position), left =
-unit(up x f), up' = f x left: DESIGN.md's rule that with the camera at (0, 0,
--5) looking at the origin, up +y, world +x lands in the left half and +y in the
-top half. The film point (fx, fy), in pixels from the top-left corner, looks
+unit(up x f), up' = f x left: the format's rule (docs/scene-format.md, "The
+camera") that with the camera at (0, 0, -5) looking at the origin, up +y, world
++x lands in the left half and +y in the top half. The film point (fx, fy), in
+pixels from the top-left corner, looks
 along f + left (1 - 2 fx / W) tan(fov / 2) + up' (1 - 2 fy / H) tan(fov / 2) H / W:
 row 0 is the top, `fov` spans the width, pixels are square. Rendered at another
 size, the fov across the width stays, so another aspect ratio shows more or less
@@ -479,7 +480,7 @@ def render_oracle(
     spp: int = 16,
     seed: int = 0,
 ) -> np.ndarray:
-    """Render `scene` under DESIGN.md's model, by brute force in float64.
+    """Render `scene` under the model of docs/scene-format.md, by brute force in float64.
 
     Parameters
     ----------

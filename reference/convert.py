@@ -1,4 +1,4 @@
-"""The scene model as a Mitsuba 3 scene dictionary (DESIGN.md "Mitsuba mapping").
+"""The scene model as a Mitsuba 3 scene dictionary (docs/mitsuba-xml.md maps the other way).
 
 | scene            | Mitsuba                                                          |
 |------------------|------------------------------------------------------------------|
@@ -50,7 +50,7 @@ SAMPLERS = ("stratified", "independent", "multijitter")
 # Near clip: the model has no near clipping; Mitsuba needs a positive one, and
 # nothing in a scene sits within 1e-4 units of the camera.
 NEAR_CLIP = 1.0e-4
-# Far clip: DESIGN.md promises no clipping within 1e6 units; and twice the
+# Far clip: the model clips nothing within 1e6 units (docs/scene-format.md); and twice the
 # farthest stand-in corner, so a stand-in is never cut by the camera.
 FAR_CLIP_MIN = 1.0e6
 FAR_CLIP_MARGIN = 2.0

@@ -1,4 +1,4 @@
-"""The deterministic Whitted integrator of DESIGN.md "The model", as a Mitsuba plugin.
+"""The deterministic Whitted integrator of the model (docs/scene-format.md), as a Mitsuba plugin.
 
 Registered as ``whitted_ref``. Per camera sample it follows one path: at each
 front-side hit it adds every point light (no random light choice) whose open

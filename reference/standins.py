@@ -8,8 +8,8 @@ large enough that this angle is under a quarter of a pixel from the camera and
 from every finite object (where shadow and reflected rays start), and reaches
 under every light (so it shadows what the infinite surface would).
 
-Plane: a tiled mesh, not one `rectangle` (a departure from DESIGN.md's
-"Mitsuba mapping", which names a rectangle). Mitsuba recomputes a triangle's
+Plane: a tiled mesh, not one `rectangle` (a departure from the plain mapping,
+which would use one; README's "Mitsuba stand-ins"). Mitsuba recomputes a triangle's
 hit point from its vertices in float32, p = b0 p0 + b1 p1 + b2 p2, so the point
 is off the surface by up to a few |vertex| * 2^-24, and Embree's own ray-triangle
 test errs in proportion to the vertices' distance too; Mitsuba's ray offset is
@@ -65,7 +65,7 @@ from tracer.scene import (
 )
 
 # The part of an infinite surface a stand-in lacks must span under this many
-# pixels. DESIGN.md allows a quarter, but a quarter-pixel gap at the horizon
+# pixels. The project's design allowed a quarter, but a quarter-pixel gap at the horizon
 # changes the coverage of a whole row of pixels by up to a quarter (sky for
 # floor): measured Delta E mean +0.015 on scenes/mirror-sphere.toml at a gap
 # of 0.15. The tiled plane and the cylinder cost no precision for their size,
@@ -74,7 +74,7 @@ GAP_PIXELS_MAX = 1.0 / 64.0
 # Smallest half-size: a stand-in is never smaller than this even when seen edge-on
 # from a viewpoint in its own plane (h = 0 gives no lower bound otherwise).
 MIN_HALF_SIZE = 100.0
-# Largest half-size: DESIGN.md promises no clipping within 1e6 units, and beyond
+# Largest half-size: the model clips nothing within 1e6 units (docs/scene-format.md), and beyond
 # that float32 hit points (ulp 0.06 at 1e6) are no longer worth the area.
 MAX_HALF_SIZE = 1.0e6
 # Side of a plane stand-in's centre tiles (or the plane's distance from the

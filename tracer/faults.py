@@ -25,7 +25,7 @@ from . import _core
 from .scene import KIND_CODE
 
 # The brightness error of the `lights-2pct-bright` fault: twice the 1% that
-# DESIGN.md's calibration shows the Delta E gate catches.
+# the calibration in harness/gates.py shows the Delta E gate catches.
 LIGHT_FAULT_SCALE = 1.02
 
 FAULTS: tuple[str, ...] = (

@@ -1,4 +1,4 @@
-"""Load and validate a TOML scene (format version 1, DESIGN.md) into a `Scene`.
+"""Load and validate a TOML scene (format version 1, docs/scene-format.md) into a `Scene`.
 
 Validation comes before anything renders: each mistake raises `SceneError`
 naming the file, the key path (``objects[2].radius``) and what was expected.

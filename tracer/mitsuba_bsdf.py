@@ -1,4 +1,4 @@
-"""Mitsuba BSDFs as the model's materials (DESIGN.md "Mitsuba mapping", read backwards).
+"""Mitsuba BSDFs as the model's materials (reference/convert.py's mapping, read backwards).
 
 | Mitsuba                                   | material                                 |
 |-------------------------------------------|------------------------------------------|

@@ -28,7 +28,7 @@ from . import transform
 from .mitsuba_xml import Where
 
 # The most a disk's polygon may depart from its circle, in pixels seen from the camera:
-# the stand-ins' bound (DESIGN.md), below what a box-filtered edge pixel shows.
+# the stand-ins' bound (reference/standins.py), below what a box-filtered edge pixel shows.
 DISK_EDGE_PIXELS = 0.25
 # Sides of a disk's polygon: at least a visible circle's, at most what keeps a scene of
 # many disks within the object limit (each side is one triangle object).

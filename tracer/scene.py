@@ -14,7 +14,7 @@ import numpy as np
 Vec3 = tuple[float, float, float]
 
 # Primitive kinds, in the order of their codes in the per-pixel masks. The names
-# are the feature words of DESIGN.md, so a mask names the feature it gates.
+# are the feature words (docs/scene-format.md), so a mask names the feature it gates.
 PRIMITIVE_KINDS: tuple[str, ...] = (
     "sphere",
     "plane",

@@ -1,4 +1,4 @@
-"""The model of DESIGN.md in closed form for diffuse planes, spheres and point lights.
+"""The model (docs/scene-format.md) in closed form for diffuse planes, spheres and point lights.
 
 An independent float64 evaluation of a scene's pixels, for the scenes where
 Mitsuba is known to be wrong: each pixel's box filter is integrated on a

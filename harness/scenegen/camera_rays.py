@@ -1,6 +1,6 @@
 """Camera rays through pixel centres, as the tracer's pinhole camera casts them.
 
-The orientation is Mitsuba's `look_at` (DESIGN.md): `left = up x forward`, so a
+The orientation is Mitsuba's `look_at` (docs/scene-format.md): `left = up x forward`, so a
 point on the camera's +left side lands in the left half of the image; `fov`
 spans the width; row 0 is the top row.
 """

@@ -1,4 +1,4 @@
-"""A drawn scene as TOML text in the project's format (DESIGN.md, `tracer/loader.py`).
+"""A drawn scene as TOML text in the project's format (docs/scene-format.md, `tracer/loader.py`).
 
 Numbers are rounded to a grid of 1e-5 of the scene's scale (so files stay
 readable and the coordinates of far-moved scenes keep their digits), then

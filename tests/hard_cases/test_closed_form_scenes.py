@@ -2,7 +2,7 @@
 
 scenes/hard-occluder-near-light.toml: Mitsuba loses the occluder (its gate says
 why); here the tracer must draw the shadow disk exactly black and light every
-other uniform pixel as DESIGN.md's model says (`closed_form`).
+other uniform pixel as the model (docs/scene-format.md) says (`closed_form`).
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ from pathlib import Path
 
 REPO = Path(__file__).parents[2]
 SCENE = REPO / "scenes" / "sphere-one-light.toml"
-# DESIGN.md's bound on how long a stop may take, and the tests' looser one
+# The project's bound on how long a stop may take, and the tests' looser one
 # (a shared 2-core machine may stall for seconds).
 STOP_SECONDS = 2.0
 LOOSE_STOP_SECONDS = 10.0

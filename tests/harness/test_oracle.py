@@ -418,8 +418,8 @@ def test_command_prints_and_counts(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_the_oracle_sides_with_the_tracer_where_mitsuba_drops_an_occluder():
-    # Mitsuba's shadow epsilon misses the occluder 1e-4 from the light (DESIGN.md's
-    # known divergence); at 2000 units out its ray offset also moves contact shadows.
+    # Mitsuba's shadow epsilon misses the occluder 1e-4 from the light (a known divergence,
+    # the scene's description); at 2000 units out its ray offset also moves contact shadows.
     pytest.importorskip("mitsuba")
     near_light = tracer.load_scene(SCENES / "hard-occluder-near-light.toml")
     assert compare_three(near_light, 64, 48, 16, mitsuba=True).sides_with == "tracer"

@@ -1,4 +1,4 @@
-"""scene_to_dict: DESIGN.md's Mitsuba mapping, key by key."""
+"""scene_to_dict: the scene model's Mitsuba mapping, key by key."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The Whitted integrator computes DESIGN.md's model: closed forms and invariants."""
+"""The Whitted integrator computes the model (docs/scene-format.md): closed forms and invariants."""
 
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ from tracer.scene import (
 CLOSED_FORM_RTOL = 1e-3
 # Two renders of the same samples that must agree up to float32 rounding.
 FLOAT_ATOL = 1e-5
-# DESIGN.md: the Whitted integrator agrees with stock path on direct light only.
+# The Whitted integrator agrees with stock path on direct light only.
 PATH_DELTA_E_MEAN_MAX = 0.01
 
 ORANGE = (0.8, 0.5, 0.3)
