@@ -32,10 +32,11 @@ class BuildResult:
 
 class MutantBuild:
     """One build folder: `build(mutant)` compiles the core with `mutant` applied (None:
-    unchanged) and installs it into `package`."""
+    unchanged) and installs it into `package`; with `sanitize`, only the C++ test driver,
+    under AddressSanitizer and UndefinedBehaviorSanitizer (as `make sanitize` builds it)."""
 
-    def __init__(self, root: Path, repo: Path = REPO) -> None:
-        self.root, self.repo = root, repo
+    def __init__(self, root: Path, repo: Path = REPO, sanitize: bool = False) -> None:
+        self.root, self.repo, self.sanitize = root, repo, sanitize
         self.tree, self.out = root / "tree", root / "cmake"
         self.package = root / "pkg"
         self.src = self.tree / "tracer" / "src"
@@ -58,7 +59,9 @@ class MutantBuild:
 
     def _configure(self) -> list[str]:
         cmd = ["cmake", "-S", str(self.tree), "-B", str(self.out), "-G", "Ninja"]
-        cmd += ["-DCMAKE_BUILD_TYPE=Release", "-DTRACER_BUILD_TESTS=ON", "-DTRACER_IPO=OFF"]
+        kind = "RelWithDebInfo" if self.sanitize else "Release"
+        cmd += [f"-DCMAKE_BUILD_TYPE={kind}", "-DTRACER_BUILD_TESTS=ON", "-DTRACER_IPO=OFF"]
+        cmd += [f"-DTRACER_SANITIZE={'ON' if self.sanitize else 'OFF'}"]
         cmd += [f"-DPython_EXECUTABLE={sys.executable}"]
         if shutil.which("ccache"):
             cmd.append("-DCMAKE_CXX_COMPILER_LAUNCHER=ccache")
@@ -79,14 +82,16 @@ class MutantBuild:
         seconds = time.perf_counter() - start
         if done.returncode != 0:
             return BuildResult(False, seconds, "\n".join(done.stdout.splitlines()[-20:]))
-        shutil.copy2(next(self.out.glob("_core*.so")), self.package / "tracer")
+        if not self.sanitize:
+            shutil.copy2(next(self.out.glob("_core*.so")), self.package / "tracer")
         return BuildResult(True, seconds, "")
 
     def _compile(self) -> subprocess.CompletedProcess:
         env = dict(os.environ, CCACHE_DIR=str(self.root / "ccache"), CCACHE_NOHASHDIR="1")
         try:
+            target = ["--target", "core_smoke"] if self.sanitize else []
             return subprocess.run(
-                ["cmake", "--build", str(self.out)],
+                ["cmake", "--build", str(self.out), *target],
                 capture_output=True,
                 text=True,
                 env=env,

@@ -19,7 +19,7 @@ from . import equivalents as eq
 from .build import REPO, MutantBuild
 from .score import wilson_lower
 from .sites import Mutant, all_mutants
-from .stages import EVIDENCE, STAGES, Stages
+from .stages import EVIDENCE, SANITIZE, STAGES, Stages
 
 SCHEMA, SCHEMA_VERSION = "tracer-mutation", 1
 # Generated scenes every survivor is rendered on before it may count as equivalent.
@@ -113,7 +113,8 @@ class Session:
     def __init__(self, work: Path, run: Run, say: Callable[[str], None]) -> None:
         self.work, self.run, self.say = work, run, say
         self.build = MutantBuild(work / "build")
-        self.stages = Stages(self.build, work, work / "generated")
+        self.sanitized = MutantBuild(work / "sanitize", sanitize=True)
+        self.stages = Stages(self.build, work, work / "generated", self.sanitized)
         self.equivalents = eq.load()
 
     def baseline(self) -> None:
@@ -123,9 +124,12 @@ class Session:
         first = self.build.build(None)
         if not first.ok:
             raise RuntimeError(f"the unchanged core does not build:\n{first.log}")
+        self.sanitized.prepare()
+        if not self.sanitized.build(None).ok:
+            raise RuntimeError("the unchanged core does not build with the sanitizers")
         if not (self.work / "generated").exists():
             _generate(self.work / "generated", self.run.generated_seed)
-        for stage in STAGES + EVIDENCE:
+        for stage in (*STAGES, SANITIZE, *EVIDENCE):
             r = self.stages.run(stage, record=True)
             if r.killed:
                 raise RuntimeError(f"the unchanged core fails stage {stage}: {r.reason}")
@@ -168,6 +172,13 @@ class Session:
                     build_seconds=built.seconds,
                     seconds=time.perf_counter() - start,
                 )
+        if self.sanitized.build(m).ok:
+            r = self.stages.run(SANITIZE)
+            if r.killed:
+                return _outcome(
+                    m, "killed", stage=SANITIZE, reason=r.reason, changed=changed,
+                    build_seconds=built.seconds, seconds=time.perf_counter() - start,
+                )  # fmt: skip
         for stage in EVIDENCE:
             changed += self.stages.run(stage).changed
         status = "survived"

@@ -26,6 +26,13 @@ TIMEOUT_FLOOR_S = 60.0
 STAGES = ("smoke", "conform16", "hardcases", "digests", "conform", "unit")
 # Run only for survivors, to tell an equivalent from a mutant nothing looks at.
 EVIDENCE = ("generated",)
+# For survivors too, a killer: the C++ test driver built with the sanitizers (its own
+# build folder), so undefined behaviour no image shows still kills (never equivalent).
+SANITIZE = "sanitize"
+SANITIZER_ENV = {
+    "ASAN_OPTIONS": "detect_leaks=0",
+    "UBSAN_OPTIONS": "halt_on_error=1:print_stacktrace=1",
+}
 
 
 @dataclass(frozen=True)
@@ -40,8 +47,11 @@ class StageResult:
 class Stages:
     """The commands of each stage for one build; `baseline/` holds the unmutated figures."""
 
-    def __init__(self, build: MutantBuild, work: Path, generated: Path) -> None:
+    def __init__(
+        self, build: MutantBuild, work: Path, generated: Path, sanitized: MutantBuild | None = None
+    ) -> None:
         self.build, self.work, self.generated = build, work, generated
+        self.sanitized = sanitized
         self.baseline = work / "baseline"
         self.baseline.mkdir(parents=True, exist_ok=True)
         self.limits: dict[str, float] = {}
@@ -56,6 +66,8 @@ class Stages:
         match stage:
             case "smoke":
                 return [str(self.build.smoke)]
+            case "sanitize":
+                return [str(self.sanitized.smoke)]
             case "conform16":
                 return self._isolated(
                     probe, "conform", str(self.baseline / "conform16.json"), "--spp", "16", *rec
@@ -79,7 +91,7 @@ class Stages:
 
     def run(self, stage: str, record: bool = False) -> StageResult:
         timeout = None if record else self.limits.get(stage)
-        env = dict(os.environ, PYTHONPATH=str(REPO), OMP_NUM_THREADS="1")
+        env = dict(os.environ, PYTHONPATH=str(REPO), OMP_NUM_THREADS="1", **SANITIZER_ENV)
         start = time.perf_counter()
         try:
             done = subprocess.run(
