@@ -27,19 +27,10 @@ import math
 import drjit as dr
 import mitsuba as mi
 
+from reference.integrator import _cos, _parse_rgb  # the same parsing and cosine
+
 NAME = "whitted_plain"
 _registered: set[str] = set()
-
-
-def _parse_rgb(text: str) -> list[float]:
-    values = [float(v) for v in text.split(",")]
-    if len(values) != 3:
-        raise ValueError(f"background must be 'r,g,b', not {text!r}")
-    return values
-
-
-def _cos(v):
-    return mi.Frame3f.cos_theta(v)
 
 
 def _make_class() -> type:
