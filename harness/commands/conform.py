@@ -7,8 +7,6 @@ import os
 import sys
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
 from traceback import format_exc
@@ -35,7 +33,7 @@ from ..output_file import OutputFile, claim_file
 from ..reproduce import reproduce_command
 from ..results import conform_record, write_json
 from ..suite import suite_dir
-from ..workers import run_in_worker, start_worker, stop_workers
+from ..task_pool import CRASH_REASON, run_tasks
 
 # The names `--json` and `--junit` files carry in their folder's manifest.
 JSON_WRITER = "tracer conform --json"
@@ -111,28 +109,13 @@ def _run_serial(tasks: list[Task], on_outcome: Callable) -> None:
         on_outcome(_judge(t))
 
 
-def _run_parallel(tasks: list[Task], jobs: int, on_outcome: Callable) -> None:
-    """`jobs` spawned workers; on any exception or stop here they are stopped too."""
-    import multiprocessing
+def _crashed(_task: Task) -> SceneFailure:
+    return SceneFailure(CRASH_REASON)
 
-    pool = ProcessPoolExecutor(
-        max_workers=jobs,
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=start_worker,
-        initargs=(os.getpid(),),
-    )
-    try:
-        futures = [pool.submit(run_in_worker, _judge, t) for t in tasks]
-        for f in futures:
-            try:
-                outcome = f.result()
-            except BrokenProcessPool:
-                outcome = SceneFailure("internal error: its worker process ended abruptly")
-            on_outcome(outcome)
-    except BaseException:
-        stop_workers(pool)
-        raise
-    pool.shutdown()
+
+def _run_parallel(tasks: list[Task], jobs: int, on_outcome: Callable) -> None:
+    """`jobs` spawned workers; a scene whose worker dies is retried alone (`harness.task_pool`)."""
+    run_tasks(_judge, tasks, jobs, on_outcome, _crashed)
 
 
 @dataclass(frozen=True)
