@@ -24,11 +24,11 @@ from __future__ import annotations
 import difflib
 import math
 import re
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 from tracer.regular_file import InputFileError, read_bounded
+from tracer.toml_bounds import parse_bounded_toml
 
 from .errors import UsageError
 from .gates import DEFAULT_DELTA_E_MEAN_MAX, DEFAULT_DELTA_E_P99_MAX, DEFAULT_SSIM_MIN
@@ -105,9 +105,13 @@ def _figure(name: str, where: str) -> str:
 def _limit(value, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise UsageError(f"{where}: expected a number, got {value!r}")
-    if not math.isfinite(value):
+    try:
+        x = float(value)  # an integer past float's range raises OverflowError
+    except OverflowError:
+        raise UsageError(f"{where}: expected a finite number, got an integer too large") from None
+    if not math.isfinite(x):
         raise UsageError(f"{where}: expected a finite number, got {value}")
-    return float(value)
+    return x
 
 
 def parse_gate(text: str, option: str = "--gate") -> Gate:
@@ -148,11 +152,11 @@ def read_gate_file(path: str | Path) -> tuple[list[Gate], bool]:
     """The gates of a TOML gates file, and whether the built-in gates stay."""
     path = Path(path)
     try:
-        table = tomllib.loads(read_bounded(path, MAX_GATES_FILE_BYTES).decode("utf-8"))
+        table = parse_bounded_toml(read_bounded(path, MAX_GATES_FILE_BYTES).decode("utf-8"))
     except InputFileError as err:
         raise UsageError(f"{path}: {err}") from None
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as err:
-        raise UsageError(f"{path}: not a TOML file ({' '.join(str(err).split())})") from None
+    except (UnicodeDecodeError, ValueError) as err:
+        raise UsageError(f"{path}: not a gates file ({' '.join(str(err).split())})") from None
     extra = sorted(set(table) - {"gate"})
     if extra or not isinstance(table.get("gate"), dict):
         what = f"unknown key '{extra[0]}'" if extra else "no [gate] table"

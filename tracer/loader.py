@@ -50,7 +50,6 @@ from __future__ import annotations
 import difflib
 import json
 import math
-import tomllib
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -79,7 +78,7 @@ from .scene import (
     Sphere,
     Triangle,
 )
-from .toml_bounds import toml_bound_violation
+from .toml_bounds import parse_bounded_toml
 
 FEATURES: tuple[str, ...] = (
     "sphere",
@@ -182,13 +181,19 @@ def _check_keys(ctx: _Ctx, table: Any, allowed: tuple[str, ...]) -> dict[str, An
     return table
 
 
+def _digits(n: int) -> int:
+    """Decimal digits of n > 0, from its bits: str() past 4,300 digits raises ValueError."""
+    d = int(n.bit_length() * math.log10(2)) + 1
+    return d - 1 if n < 10 ** (d - 1) else d
+
+
 def _describe(value: Any) -> str:
     if isinstance(value, dict):
         return "a table"
     if isinstance(value, list):
         return "a list"
     if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 10**15:
-        return f"an integer of {len(str(abs(value)))} digits"
+        return f"an integer of {_digits(abs(value))} digits"
     return f"{type(value).__name__} {value!r}"
 
 
@@ -493,10 +498,11 @@ def _transformed(ctx: _Ctx, value: Any, vertices: np.ndarray) -> np.ndarray:
     m = np.array(rows)
     if not np.array_equal(m[3], [0.0, 0.0, 0.0, 1.0]):
         raise ctx.sub(3).fail("expected the last row [0, 0, 0, 1] (an affine transform)")
-    det = np.linalg.det(m[:3, :3])
-    if not abs(det) > _SINGULAR_TRANSFORM:
-        raise ctx.fail(f"the transform flattens the mesh (determinant {det:g})")
-    out = vertices @ m[:3, :3].T + m[:3, 3]
+    with np.errstate(over="ignore", invalid="ignore"):  # huge entries: refused below, quietly
+        det = np.linalg.det(m[:3, :3])
+        if not abs(det) > _SINGULAR_TRANSFORM:
+            raise ctx.fail(f"the transform flattens the mesh (determinant {det:g})")
+        out = vertices @ m[:3, :3].T + m[:3, 3]
     if out.size and not np.abs(out).max() <= limits.MAX_COORDINATE:
         raise ctx.fail(f"moves vertices beyond the coordinate limit {limits.MAX_COORDINATE:g}")
     return out
@@ -581,19 +587,10 @@ def _parse_toml(path: Path, source: bytes) -> dict[str, Any]:
         text = source.decode("utf-8").removeprefix(_BOM)
     except UnicodeDecodeError as err:
         raise SceneError(path, "", f"not UTF-8 text ({err.reason} at byte {err.start})") from None
-    violation = toml_bound_violation(text)
-    if violation:
-        raise SceneError(path, "", violation)
     try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise SceneError(path, "", f"TOML syntax error: {err}") from None
-    except ValueError:  # int() past Python's digit limit (sys.get_int_max_str_digits)
-        raise SceneError(
-            path, "", "an integer with more digits than Python converts (4300)"
-        ) from None
-    except RecursionError:  # a second guard behind MAX_TOML_NESTING
-        raise SceneError(path, "", "nested too deeply to parse") from None
+        return parse_bounded_toml(text)
+    except ValueError as err:
+        raise SceneError(path, "", str(err)) from None
 
 
 def parse_scene(path: Path, source: bytes, allow_outside: bool = False) -> Scene:

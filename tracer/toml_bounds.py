@@ -82,3 +82,24 @@ def toml_bound_violation(text: str) -> str | None:
     if keys > limits.MAX_TOML_KEYS:
         return f"{keys} keys and table headers exceed the limit {limits.MAX_TOML_KEYS}"
     return None
+
+
+def parse_bounded_toml(text: str) -> dict:
+    """`tomllib.loads(text)` for text held to these bounds; ValueError with one line else.
+
+    Every TOML file the tool reads (scenes, gates files) goes through here, so a
+    bomb gets the same refusal wherever it is handed in.
+    """
+    import tomllib
+
+    violation = toml_bound_violation(text)
+    if violation:
+        raise ValueError(violation)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ValueError(f"TOML syntax error: {' '.join(str(err).split())}") from None
+    except ValueError:  # int() past Python's digit limit (sys.get_int_max_str_digits)
+        raise ValueError("an integer with more digits than Python converts (4300)") from None
+    except RecursionError:  # a second guard behind MAX_TOML_NESTING
+        raise ValueError("nested too deeply to parse") from None
