@@ -94,22 +94,28 @@ def _check_size(path: Path, width: int, height: int, what: str = "") -> None:
         )
 
 
-def _read_npy(path: Path) -> np.ndarray:
+def _npy_header(path: Path, f) -> tuple[tuple[int, ...], bool, np.dtype]:
+    """The shape, order and dtype a .npy header declares, checked; `f` is left at the data."""
     fmt = np.lib.format
+    try:
+        version = fmt.read_magic(f)
+        read_header = {(1, 0): fmt.read_array_header_1_0, (2, 0): fmt.read_array_header_2_0}
+        if version not in read_header:
+            raise ValueError(f"format version {version} is not 1.0 or 2.0")
+        shape, fortran, dtype = read_header[version](f)
+    except (ValueError, SyntaxError, EOFError) as err:
+        raise ImageReadError(f"{path}: not a .npy array file ({err})") from None
+    if dtype.kind not in "fiu" or dtype.fields is not None or dtype.subdtype is not None:
+        raise ImageReadError(f"{path}: expected a float array, got dtype {dtype}")
+    if len(shape) != 3 or shape[2] != 3:
+        raise ImageReadError(f"{path}: expected an (H, W, 3) RGB image, got shape {shape}")
+    _check_size(path, shape[1], shape[0])
+    return shape, fortran, dtype
+
+
+def _read_npy(path: Path) -> np.ndarray:
     with open_regular(path) as f:
-        try:
-            version = fmt.read_magic(f)
-            read_header = {(1, 0): fmt.read_array_header_1_0, (2, 0): fmt.read_array_header_2_0}
-            if version not in read_header:
-                raise ValueError(f"format version {version} is not 1.0 or 2.0")
-            shape, fortran, dtype = read_header[version](f)
-        except (ValueError, SyntaxError, EOFError) as err:
-            raise ImageReadError(f"{path}: not a .npy array file ({err})") from None
-        if dtype.kind not in "fiu" or dtype.fields is not None or dtype.subdtype is not None:
-            raise ImageReadError(f"{path}: expected a float array, got dtype {dtype}")
-        if len(shape) != 3 or shape[2] != 3:
-            raise ImageReadError(f"{path}: expected an (H, W, 3) RGB image, got shape {shape}")
-        _check_size(path, shape[1], shape[0])
+        shape, fortran, dtype = _npy_header(path, f)
         count = shape[0] * shape[1] * 3
         data = f.read(count * dtype.itemsize + 1)
     if len(data) != count * dtype.itemsize:
@@ -336,6 +342,34 @@ def decode_image(path: str | Path, layer: str | None = None) -> DecodedImage:
         if fmt is None:
             raise ImageReadError(f"{path}: expected an image file ({', '.join(READ_SUFFIXES)})")
         return _decode(path, fmt, layer)
+    except InputFileError as err:
+        raise ImageReadError(f"{path}: {err}") from None
+
+
+def image_size(path: str | Path) -> tuple[int, int]:
+    """(width, height) of the image `decode_image` would give, from the file's header alone.
+
+    For a cheap check before decoding (two images of different sizes are refused
+    before either is decoded); raises ImageReadError as `decode_image` does.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    try:
+        check_regular(path)
+        if suffix == ".npy":
+            with open_regular(path) as f:
+                shape = _npy_header(path, f)[0]
+            return shape[1], shape[0]
+        fmt = _FORMATS.get(suffix)
+        if fmt is None:
+            raise ImageReadError(f"{path}: expected an image file ({', '.join(READ_SUFFIXES)})")
+        _check_head(path, fmt)
+        with _opened(path, fmt) as inp:
+            spec = inp.spec()
+            _check_header(path, spec)
+        size = spec.full_width, spec.full_height
+        transposed = spec.get_int_attribute("Orientation", 1) in (5, 6, 7, 8)
+        return size[::-1] if transposed else size
     except InputFileError as err:
         raise ImageReadError(f"{path}: {err}") from None
 

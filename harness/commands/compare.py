@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from tracer.atomic import quote
-from tracer.image_read import DecodedImage, decode_image
+from tracer.image_read import DecodedImage, decode_image, image_size
 from tracer.outputs import refuse_inputs
 
 from ..compare_figures import CompareMaps, compare_maps
@@ -61,6 +61,15 @@ def _read(path: str | Path, layer: str | None) -> DecodedImage:
         raise UsageError(str(err)) from None
 
 
+def _check_sizes(a: str | Path, b: str | Path) -> None:
+    try:
+        (wa, ha), (wb, hb) = image_size(a), image_size(b)
+    except (OSError, ValueError) as err:
+        raise UsageError(str(err)) from None
+    if (wa, ha) != (wb, hb):
+        raise UsageError(f"{quote(a)} is {wa} x {ha} pixels but {quote(b)} is {wb} x {hb}")
+
+
 def _nonfinite(image: np.ndarray) -> tuple[np.ndarray, int]:
     """The image with NaN and infinite pixels set to 0, and how many pixels were."""
     bad = ~np.isfinite(image).all(axis=2)
@@ -99,7 +108,7 @@ def _failures(figures: dict[str, float], gates: list[Gate], nonfinite: dict) -> 
 
 def _print(images, figures, gates, flip_mode: str, failures: list[str]) -> None:
     for tag, (path, d) in zip("AB", images, strict=True):
-        print(f"{tag}: {path}: {d.summary}; {'; '.join(d.notes)}")
+        print(f"{tag}: {quote(path)}: {d.summary}; {'; '.join(d.notes)}")
     for name, label in FIGURES.items():
         limits = [f"{g.op} {g.limit:g}" for g in gates if g.figure == name]
         gate = f"  (gate {', '.join(limits)})" if limits else ""
@@ -153,10 +162,8 @@ def compare(
         raise UsageError(f"--exposure: expected a positive number, got {exposure}")
     check_ppd(ppd)
     in_force = _gates(list(gates), gates_file, defaults)
+    _check_sizes(a, b)  # from the headers: a mismatch is refused before decoding either
     decoded = (_read(a, layer), _read(b, layer))
-    (ha, wa), (hb, wb) = (d.image.shape[:2] for d in decoded)
-    if (ha, wa) != (hb, wb):
-        raise UsageError(f"{a} is {wa} x {ha} pixels but {b} is {wb} x {hb}")
     diff_folder, json_out = _claim_outputs([Path(a), Path(b)], diff, json_path)
     (image_a, bad_a), (image_b, bad_b) = (_nonfinite(d.image) for d in decoded)
     maps = compare_maps(image_a, image_b, exposure, flip_hdr, ppd)
