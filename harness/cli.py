@@ -434,6 +434,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _stopped(stop)
         except Exception as err:  # every other failure is a bug of ours (exit status 3)
             return _failed(err, command, debug)
+        finally:
+            _remove_empty_created_folders()
+
+
+def _remove_empty_created_folders() -> None:
+    """The empty output folders this run created go (`tracer.atomic`); only when it
+    was imported: a run that never reached an output created none."""
+    atomic = sys.modules.get("tracer.atomic")
+    if atomic is not None:
+        atomic.remove_empty_created_folders()
 
 
 def _one_line(text: str) -> str:

@@ -153,6 +153,10 @@ def _name_max(folder: Path) -> int:
         return DEFAULT_NAME_MAX
 
 
+# Folders `_prepare_folder` created in this process.
+_created_folders: list[Path] = []
+
+
 def _first_existing(folder: Path) -> Path:
     while not os.path.lexists(folder) and folder != folder.parent:
         folder = folder.parent
@@ -164,13 +168,32 @@ def _prepare_folder(folder: Path, label: str) -> Path:
     found = _first_existing(folder)
     if os.path.lexists(found) and not found.is_dir():
         raise OutputError(f"{label}: {quote(found)} is a file, not a folder")
+    missing = []
+    at = folder
+    while at != found and at != at.parent:
+        missing.append(at)
+        at = at.parent
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise OutputError(
             f"{label}: cannot create the folder {quote(folder)}: {_why(err)}"
         ) from None
+    _created_folders.extend(missing)
     return folder
+
+
+def remove_empty_created_folders() -> None:
+    """Remove the folders this process created for outputs that stayed empty, deepest
+    first: a run refused, stopped or timed out after its output checks leaves no
+    empty folder behind (the CLI calls this as it exits). A folder holding anything,
+    whoever put it there, stays."""
+    for folder in sorted(set(_created_folders), key=lambda f: len(f.parts), reverse=True):
+        try:
+            os.rmdir(folder)
+        except OSError:
+            pass
+    _created_folders.clear()
 
 
 def _why(err: OSError) -> str:
