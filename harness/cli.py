@@ -167,6 +167,11 @@ def _add_conform(sub) -> None:
     p.add_argument("--bench", metavar="FILE", help="show this tracer bench --json file")
     p.add_argument("--hard-cases", metavar="FILE", help="show this harness.hardcases --json table")
     p.add_argument("--mutation", metavar="FILE", help="show this harness.mutation --json record")
+    p.add_argument(
+        "--bench-history",
+        metavar="DIR",
+        help="plot the benches of this history folder over commits (tracer bench --history)",
+    )
     p.add_argument("--refresh", action="store_true", help="re-render cached references")
     p.add_argument(
         "--refs",
@@ -215,6 +220,18 @@ def _add_bench(sub) -> None:
         " (default 16): figures per scene, median and worst",
     )
     p.add_argument("--seed", type=int, help="the population's seed (default: drawn, printed)")
+    p.add_argument(
+        "--history",
+        metavar="DIR",
+        help="the bench history folder (default: $TRACER_BENCH_HISTORY, else .cache/bench-history)",
+    )
+    p.add_argument("--no-history", action="store_true", help="do not add this run to the history")
+    p.add_argument(
+        "--compare",
+        nargs=2,
+        metavar=("A", "B"),
+        help="compare two benches (bench JSON files, or commits in the history); runs nothing",
+    )
 
 
 def _add_refs(sub) -> None:
@@ -367,6 +384,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             bench=args.bench,
             hard_cases=args.hard_cases,
             mutation=args.mutation,
+            bench_history=args.bench_history,
             suite=args.suite,
             junit=args.junit,
             github=args.github,
@@ -388,9 +406,14 @@ def _dispatch(args: argparse.Namespace) -> int:
         return EXIT_OK
     if args.command == "bench":
         from .bench import REFERENCE_SPP, SPPS
+        from .bench_history import history_dir
         from .bench_population import POPULATION_SPP
         from .commands.bench import run_bench
 
+        if args.compare:
+            from .commands.bench import compare_benches
+
+            return EXIT_GATE_FAILED if compare_benches(*args.compare, args.history) else EXIT_OK
         reference_spp = REFERENCE_SPP if args.reference_spp is None else args.reference_spp
         run_bench(
             args.scenes,
@@ -401,6 +424,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             generate=args.generate,
             seed=args.seed,
             population_spps=args.spp or (POPULATION_SPP,),
+            history=None if args.no_history else history_dir(args.history),
         )
         return EXIT_OK
     if args.command == "export":

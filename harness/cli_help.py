@@ -50,13 +50,16 @@ EPILOGS = {
         " or bad usage",
     ),
     "bench": (
-        "Times the tracer beside Mitsuba at each spp against a converged reference.",
+        "Times the tracer beside Mitsuba at each spp against a converged reference, and adds"
+        " the record to the bench history (docs/bench-history.md).",
         [
             "tracer bench",
             "tracer bench scenes/blend.toml --spp 1 4 --reference-spp 64 --json b.json",
             "tracer bench scenes/bench/showcase-640.toml --generate 20 --seed 7 --spp 16",
+            "tracer bench --compare 4026696 HEAD.json    # a commit in the history, or a file",
         ],
-        "0 measured",
+        "0 measured (with --compare: no tracer timing significantly slower);"
+        " 1 with --compare, a tracer timing significantly slower; 2 bad input",
     ),
     "export": (
         "Writes the scene as a Mitsuba 3 XML file (docs/mitsuba-xml.md).",

@@ -42,9 +42,11 @@ class TimeErrorPlot:
     y_ticks: tuple[tuple[float, str], ...]  # y, label
     targets: tuple[tuple[float, str], ...]  # y, label of a dashed target line
     series: tuple[Series, ...]
+    x_label: str = "wall time (warm)"
+    y_label: str = "Delta E mean"
 
 
-def _log_range(values: list[float]) -> tuple[float, float]:
+def log_range(values: list[float]) -> tuple[float, float]:
     lo, hi = math.log10(min(values)), math.log10(max(values))
     return math.floor(lo), math.ceil(hi) if math.ceil(hi) > math.floor(lo) else math.floor(lo) + 1
 
@@ -65,8 +67,8 @@ def time_error_plot(
     pts = [r for r in runs if r["seconds"] > 0 and r["delta_e_mean"] > 0]
     if not pts:
         return None
-    x0, x1 = _log_range([r["seconds"] for r in pts])
-    y0, y1 = _log_range([r["delta_e_mean"] for r in pts] + [t for t in targets if t > 0])
+    x0, x1 = log_range([r["seconds"] for r in pts])
+    y0, y1 = log_range([r["delta_e_mean"] for r in pts] + [t for t in targets if t > 0])
     w, h = WIDTH - 2 * MARGIN, HEIGHT - 2 * MARGIN
 
     def sx(t: float) -> float:

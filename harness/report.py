@@ -162,6 +162,7 @@ def build_report(
     bench: dict | None = None,
     hard_cases: dict | None = None,
     mutation: dict | None = None,
+    bench_history: list[dict] | None = None,
 ) -> Report:
     """The report's data, writing each scene's images into `images_dir`.
 
@@ -195,6 +196,7 @@ def build_report(
         bench_specialisations=bench["bench"]["specialisations"] if bench else None,
         hard_cases=hard_cases,
         mutation=mutation,
+        bench_history=bench_history,
     )
 
 
@@ -287,6 +289,7 @@ def write_report(
                 inputs.bench,
                 inputs.hard_cases,
                 inputs.mutation,
+                inputs.bench_history,
             )
             (staging / "results.json").write_text(json.dumps(record, indent=1, allow_nan=False))
             (staging / "index.html").write_text(render_html(report), encoding="utf-8")

@@ -74,5 +74,6 @@ class Report:
     # The other inputs, each None when not run (no file named; `harness.report_inputs`).
     bench: list[dict] | None = None  # per bench scene: plot (harness.plots) and headlines
     bench_specialisations: list[dict] | None = None  # on/off timings
+    bench_history: list[dict] | None = None  # per machine and scene: plot over commits
     hard_cases: dict | None = None  # the hard-case table (harness.hardcases JSON)
     mutation: dict | None = None  # the mutation run (harness.mutation JSON)

@@ -31,3 +31,9 @@ def pytest_sessionstart(session: pytest.Session) -> None:
         argv.append("--full")
     if (status := main(argv)) != 0:
         pytest.exit(f"--update-digests: not updated (status {status})", returncode=status)
+
+
+@pytest.fixture(autouse=True)
+def _bench_history_in_tmp(tmp_path_factory, monkeypatch) -> None:
+    """Every test's `tracer bench` adds to a history of its own, never the checkout's."""
+    monkeypatch.setenv("TRACER_BENCH_HISTORY", str(tmp_path_factory.mktemp("bench-history")))

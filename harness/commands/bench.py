@@ -12,6 +12,8 @@ from tracer.outputs import scene_inputs
 
 from ..bench import REFERENCE_SPP, SPPS, bench_scene, specialisation_runs
 from ..bench_analysis import TARGET_ERRORS
+from ..bench_compare import print_comparison
+from ..bench_history import add_record, claim_history, history_dir, resolve
 from ..bench_population import POPULATION_PROFILE, POPULATION_SPP, run_population, summary_lines
 from ..bench_records import bench_record_scene
 from ..bench_renderers import AOV_RENDERER, RENDERERS
@@ -134,13 +136,15 @@ def run_bench(
     seed: int | None = None,
     population_spps: Sequence[int] = (POPULATION_SPP,),
     profile: str = POPULATION_PROFILE,
+    history: Path | None = None,
 ) -> dict:
     """Benchmark `scenes` (default: the suite's bench/, `harness.suite`), print the tables,
     write the JSON. The specialisations (`specialisation_runs`) are timed on suite scenes
     of their own; `specialisations` None times them only when no scene is named, so
     `tracer bench SCENE` times that scene only. With `generate`, a population of that
     many generated scenes of `seed` (drawn and printed when None) is timed after them
-    at `population_spps` (`harness.bench_population`).
+    at `population_spps` (`harness.bench_population`). With `history`, the record is
+    added to that bench history folder (`harness.bench_history`), claimed first.
     """
     if specialisations is None:
         specialisations = not scenes
@@ -153,6 +157,7 @@ def run_bench(
         if not p.is_file():
             raise UsageError(f"{p}: no such scene file")
     folder, json_out = _claim_outputs(paths, json_path, report)  # before any render
+    history_folder = claim_history(history, environment()) if history is not None else None
     start = time.perf_counter()
     ticks = cpu_ticks()
     records = []
@@ -197,4 +202,15 @@ def run_bench(
             f"bench results: {quote(Path(report) / 'bench.json')}"
             " (tracer conform --report DIR --bench FILE shows them)"
         )
+    if history_folder is not None:
+        print(f"bench history: {quote(add_record(history_folder, record))}")
     return record
+
+
+def compare_benches(a: str, b: str, history: str | Path | None) -> bool:
+    """Print bench B against bench A (files, or commits in the history); True when a
+    tracer timing is significantly slower in B."""
+    folder = history_dir(history)
+    ea, eb = resolve(a, folder), resolve(b, folder)
+    changes = print_comparison(ea.label, eb.label, ea.record, eb.record)
+    return any(c.verdict == "slower" and c.renderer.startswith("tracer") for c in changes)

@@ -233,6 +233,7 @@ def run_conform(
     bench: str | Path | None = None,
     hard_cases: str | Path | None = None,
     mutation: str | Path | None = None,
+    bench_history: str | Path | None = None,
     suite: str | Path | None = None,
     junit: str | Path | None = None,
     github: bool = False,
@@ -246,7 +247,8 @@ def run_conform(
     A scene that fails with an internal error or runs past `scene_timeout` seconds is
     recorded as an error (`SceneResult.error`) and the others go on; with `debug`,
     the error's traceback is printed. `bench`, `hard_cases` and `mutation` name the files
-    the report shows (`harness.report_inputs`); they are checked before any scene renders.
+    the report shows, `bench_history` a bench history folder (`harness.report_inputs`);
+    they are checked before any scene renders.
     `parameters` are the ``-D`` values of the XML scenes. With `refs`, the references
     are read from that store (`harness.reference_store`), with no Mitsuba: every scene's
     entry is checked first, and a missing or stale one is refused (`BadInputs`).
@@ -257,11 +259,16 @@ def run_conform(
         raise UsageError(f"-j: expected at least 1, got {jobs}")
     if scene_timeout is not None and not (math.isfinite(scene_timeout) and scene_timeout > 0):
         raise UsageError(f"--scene-timeout: expected a positive number, got {scene_timeout:g}")
-    named = (("--bench", bench), ("--hard-cases", hard_cases), ("--mutation", mutation))
+    named = (
+        ("--bench", bench),
+        ("--hard-cases", hard_cases),
+        ("--mutation", mutation),
+        ("--bench-history", bench_history),
+    )
     for option, value in named:
         if value is not None and report is None:
             raise UsageError(f"{option}: shown only in a report, give --report DIR too")
-    inputs = read_report_inputs(bench, hard_cases, mutation)
+    inputs = read_report_inputs(bench, hard_cases, mutation, bench_history)
     try:
         selected = select_scenes(_scene_paths(scenes, suite), feature, allow_outside, parameters)
     except BadInputs:

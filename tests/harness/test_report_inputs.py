@@ -23,7 +23,8 @@ def test_files_lying_in_the_report_folder_are_not_read(tmp_path, monkeypatch):
     write_hard_cases(out / "hard-cases.json")
     suite, record = synthetic_suite()
     page = write_report(suite, record, out).read_text()
-    assert page.count('<p class="not-run">not run') == 3  # bench, hard cases, mutation
+    # bench, bench history, hard cases, mutation
+    assert page.count('<p class="not-run">not run') == 4
     assert "far-sphere-1e4" not in page and "<svg" not in page
 
 
@@ -37,7 +38,8 @@ def test_named_inputs_are_shown_and_kept_where_they_lie(tmp_path, monkeypatch):
     inputs = read_report_inputs(out / "bench.json", out / "hard-cases.json")
     suite, record = synthetic_suite()
     page = write_report(suite, record, out, inputs=inputs).read_text()
-    assert page.count("not run") == 1 and "--mutation FILE" in page
+    assert page.count("not run") == 2 and "--mutation FILE" in page
+    assert "--bench-history DIR" in page
     assert "far-sphere-1e4" in page and page.count("<svg") == 1
     assert "no shadow rays (lone sphere)" in page
     assert {"bench.json", "hard-cases.json"} <= {p.name for p in out.iterdir()}
