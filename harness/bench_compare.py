@@ -20,9 +20,10 @@ from tracer.atomic import quote
 # The level of the t-test: below it, the two sets of runs are unlikely to share a mean.
 SIGNIFICANCE = 0.05
 # Changes smaller than this share of the median are never called changes, however
-# significant: a shared machine drifts by a few percent between runs minutes apart
-# (asv's default factor is 10%; timings here are medians of interleaved rounds).
-NOISE_FACTOR = 0.05
+# significant: a shared machine drifts between runs minutes apart, which runs within
+# one bench do not sample (two benches of one commit, a minute apart on this loaded
+# 2-core machine, gave 5 of 14 millisecond timings "changed" at 5%). asv's default.
+NOISE_FACTOR = 0.10
 
 
 @dataclass(frozen=True)
