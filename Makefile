@@ -1,10 +1,22 @@
 # Two jobs a person runs (README): `make conform` and `make test`.
 # Both install what they need first, so they work on a fresh machine.
-PYTHON ?= python3
+SYSTEM_PYTHON ?= python3
+# Debian's own python3 refuses pip ("externally-managed-environment", PEP 668): where
+# the interpreter is so marked and no virtual environment is active, everything goes
+# into a virtual environment in .venv, which setup makes (python3-venv from apt).
+ifndef PYTHON
+PYTHON := $(shell $(SYSTEM_PYTHON) -c 'import os, sys, sysconfig; \
+  managed = os.path.exists(os.path.join(sysconfig.get_path("stdlib"), "EXTERNALLY-MANAGED")); \
+  print(".venv/bin/python" if managed and sys.prefix == sys.base_prefix else sys.executable)')
+endif
+VENV = $(filter .venv/bin/python,$(PYTHON))
+# Long steps run through this: a bar on a terminal, a line a minute in CI logs, the
+# full output in build/logs/ (shown when the step fails).
+STEP = $(SYSTEM_PYTHON) tools/with_progress.py
 REPORT ?= reports/latest
 # A `tracer bench --json` file for `make conform` to show (none by default: "not run").
 BENCH ?=
-APT_PACKAGES = libllvm19 chromium chromium-driver clang-format valgrind
+APT_PACKAGES = libllvm19 chromium chromium-driver clang-format valgrind $(if $(VENV),python3-venv)
 SETUP_STAMP = build/.setup-done
 
 .PHONY: setup conform test pytest lint format sanitize mutation
@@ -20,12 +32,17 @@ $(SETUP_STAMP): pyproject.toml CMakeLists.txt
 	      apt-get -o DPkg::Lock::Timeout=300 install -y -qq $$missing >/dev/null; \
 	  fi; \
 	fi
+	@if [ -n "$(VENV)" ] && [ ! -x .venv/bin/python ]; then \
+	  echo "$(SYSTEM_PYTHON) is externally managed (PEP 668): making .venv"; \
+	  $(SYSTEM_PYTHON) -m venv .venv; \
+	fi
 	$(PYTHON) -m pip install -q --upgrade pip
 	@# The build back-end and tools installed here, so the editable install builds without
 	@# isolation into build/<wheel tag>, the folder .ci/wheel-check's wheel build then reuses
 	@# (an isolated build compiles the core afresh: about 5 minutes on 2 busy cores).
 	$(PYTHON) -m pip install -q "scikit-build-core>=0.10" "nanobind>=2.0" "cmake>=3.18" ninja
-	$(PYTHON) -m pip install -q --no-build-isolation -e ".[reference,harness,test]"
+	@# About 200 s on 2 cores: the core's build and Mitsuba's wheels.
+	$(STEP) "pip install -e ." $(PYTHON) -m pip install --no-build-isolation -e ".[reference,harness,test]"
 	@mkdir -p build && touch $(SETUP_STAMP)
 
 setup: $(SETUP_STAMP)
@@ -37,7 +54,7 @@ conform: setup
 	mkdir -p $(REPORT)
 	hard=0; $(PYTHON) -m harness.hardcases --json $(REPORT)/hard-cases.json || hard=$$?; \
 	case $$hard in 0|1) table="--hard-cases $(REPORT)/hard-cases.json";; *) table="";; esac; \
-	tracer conform --report $(REPORT) $$table $(if $(BENCH),--bench $(BENCH)) && exit $$hard
+	$(PYTHON) -m harness.cli conform --report $(REPORT) $$table $(if $(BENCH),--bench $(BENCH)) && exit $$hard
 
 test: setup lint pytest sanitize
 
@@ -53,11 +70,11 @@ SAN_ENV = LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-nam
 sanitize: setup
 	cmake -S . -B $(SAN) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRACER_SANITIZE=ON \
 	  -DTRACER_BUILD_TESTS=ON -DPython_EXECUTABLE=$$(command -v $(PYTHON)) >/dev/null
-	cmake --build $(SAN) >/dev/null
+	$(STEP) "sanitizer build" cmake --build $(SAN)
 	$(SAN)/core_smoke
 	cmake -S . -B build/valgrind -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRACER_BUILD_TESTS=ON \
 	  -DPython_EXECUTABLE=$$(command -v $(PYTHON)) >/dev/null
-	cmake --build build/valgrind --target core_smoke >/dev/null
+	$(STEP) "valgrind build" cmake --build build/valgrind --target core_smoke
 	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite -q build/valgrind/core_smoke
 	rm -rf $(SAN)/pkg && mkdir -p $(SAN)/pkg/tracer
 	cp tracer/*.py $(SAN)/pkg/tracer/ && cp $(SAN)/_core*.so $(SAN)/pkg/tracer/

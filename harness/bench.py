@@ -45,6 +45,7 @@ from .bench_timing import (
     median_seconds,
 )
 from .metrics import compare_images
+from .progress import Progress
 from .suite import suite_dir
 
 SPPS = (1, 4, 16, 64, 256)
@@ -208,6 +209,7 @@ def bench_scene(
 ) -> SceneBench:
     """Run the whole benchmark on one scene."""
     from reference import cached_reference
+    from reference.render import pass_progress
 
     scene = tracer.load_scene(path)
     cam = scene.camera
@@ -215,7 +217,8 @@ def bench_scene(
     bench.reference_spp = reference_spp
     log(f"{path.name}: converged reference at {reference_spp} spp (cached after the first run)")
     start = time.perf_counter()
-    reference = cached_reference(scene, spp=reference_spp).image
+    with pass_progress(Progress(f"{path.name}: reference")):
+        reference = cached_reference(scene, spp=reference_spp).image
     bench.reference_seconds = time.perf_counter() - start
     log(f"{path.name}: tracer and Mitsuba at each spp, in turns")
     bench.runs += curve_runs(scene, reference, spps)

@@ -57,6 +57,10 @@ _WAIT_SLICE = 0.05
 _in_flight: set[threading.Event] = set()
 # The budget that `time_budget` sets: (deadline on time.monotonic(), budget in seconds).
 _budget: ContextVar[tuple[float, float] | None] = ContextVar("reference_budget", default=None)
+# The callback `pass_progress` installs: told the fraction of passes done after each.
+_progress: ContextVar[Callable[[float], None] | None] = ContextVar(
+    "reference_progress", default=None
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -132,7 +136,9 @@ def pass_in_flight() -> bool:
     return any(not done.is_set() for done in _in_flight)
 
 
-def _passes(mi_scene, seed: int, count: int, per_pass: int, stop: threading.Event) -> np.ndarray:
+def _passes(
+    mi_scene, seed: int, count: int, per_pass: int, stop: threading.Event, progress=None
+) -> np.ndarray:
     total = None
     for index in range(count):
         if stop.is_set():
@@ -140,10 +146,14 @@ def _passes(mi_scene, seed: int, count: int, per_pass: int, stop: threading.Even
         image = mi.render(mi_scene, spp=per_pass, seed=pass_seed(seed, index))
         array = np.array(image, dtype=np.float64)
         total = array if total is None else total + array
+        if progress is not None:
+            progress((index + 1) / count)
     return total / count
 
 
-def _timed_passes(mi_scene, seed: int, count: int, per_pass: int, stop: threading.Event) -> dict:
+def _timed_passes(
+    mi_scene, seed: int, count: int, per_pass: int, stop: threading.Event, progress=None
+) -> dict:
     """Mean of the passes, wall time, JIT compile time (Dr.Jit flags are per thread)."""
     jit = dr.is_jit_v(mi.Float)
     if jit:
@@ -151,7 +161,7 @@ def _timed_passes(mi_scene, seed: int, count: int, per_pass: int, stop: threadin
         dr.set_flag(dr.JitFlag.KernelHistory, True)
     start = time.perf_counter()
     try:
-        mean = _passes(mi_scene, seed, count, per_pass, stop)
+        mean = _passes(mi_scene, seed, count, per_pass, stop, progress)
     finally:
         seconds = time.perf_counter() - start
         history = dr.kernel_history() if jit else []
@@ -222,9 +232,21 @@ def run_passes(
     Returns the mean of the passes ("mean", float64 channels), their wall time
     ("seconds") and the JIT compile time within it ("compile", None off JIT).
     """
+    progress = _progress.get()  # read here: the worker thread has a context of its own
+    count = spp // per_pass
     return _on_worker(
-        lambda stop: _timed_passes(mi_scene, seed, spp // per_pass, per_pass, stop), deadline
+        lambda stop: _timed_passes(mi_scene, seed, count, per_pass, stop, progress), deadline
     )
+
+
+@contextmanager
+def pass_progress(callback: Callable[[float], None] | None) -> Iterator[None]:
+    """Reference renders inside the block call `callback(fraction done)` after each pass."""
+    token = _progress.set(callback)
+    try:
+        yield
+    finally:
+        _progress.reset(token)
 
 
 def _masks(channels: np.ndarray, light_count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

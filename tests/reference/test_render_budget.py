@@ -39,3 +39,24 @@ def test_the_enclosing_budget_applies_when_it_is_the_sooner():
         assert budget == 0.2 and deadline - time.monotonic() <= 0.2
         assert render_module._deadline(0.1)[1] == 0.1
     assert render_module._deadline(None) is None
+
+
+def test_pass_progress_hears_of_each_pass_from_the_worker_thread():
+    import tracer
+
+    scene = tracer.load_dict(
+        {
+            "scene": {"title": "p", "features": ["sphere", "point-light"]},
+            "camera": {"position": [0, 0, -5], "look_at": [0, 0, 0], "fov": 40, "width": 8,
+                       "height": 8},
+            "materials": {"m": {"color": [0.5, 0.5, 0.5]}},
+            "lights": [{"position": [0, 2, -4], "intensity": 10.0}],
+            "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1.0, "material": "m"}],
+        }
+    )  # fmt: skip
+    heard = []
+    with render_module.pass_progress(heard.append):
+        render_module.render_reference(scene, spp=4 * render_module.MAX_PASS_SPP)
+    assert heard == [0.25, 0.5, 0.75, 1.0]
+    render_module.render_reference(scene, spp=16)  # outside the block: no one told
+    assert len(heard) == 4
