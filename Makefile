@@ -42,7 +42,7 @@ $(SETUP_STAMP): pyproject.toml CMakeLists.txt
 	@# (an isolated build compiles the core afresh: about 5 minutes on 2 busy cores).
 	$(PYTHON) -m pip install -q "scikit-build-core>=0.10" "nanobind>=2.0" "cmake>=3.18" ninja
 	@# About 200 s on 2 cores: the core's build and Mitsuba's wheels.
-	$(STEP) "pip install -e ." $(PYTHON) -m pip install --no-build-isolation -e ".[reference,harness,test]"
+	$(STEP) "pip install -e ." -- $(PYTHON) -m pip install --no-build-isolation -e ".[reference,harness,test]"
 	@mkdir -p build && touch $(SETUP_STAMP)
 
 setup: $(SETUP_STAMP)
@@ -70,11 +70,11 @@ SAN_ENV = LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-nam
 sanitize: setup
 	cmake -S . -B $(SAN) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRACER_SANITIZE=ON \
 	  -DTRACER_BUILD_TESTS=ON -DPython_EXECUTABLE=$$(command -v $(PYTHON)) >/dev/null
-	$(STEP) "sanitizer build" cmake --build $(SAN)
+	$(STEP) "sanitizer build" -- cmake --build $(SAN)
 	$(SAN)/core_smoke
 	cmake -S . -B build/valgrind -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRACER_BUILD_TESTS=ON \
 	  -DPython_EXECUTABLE=$$(command -v $(PYTHON)) >/dev/null
-	$(STEP) "valgrind build" cmake --build build/valgrind --target core_smoke
+	$(STEP) "valgrind build" -- cmake --build build/valgrind --target core_smoke
 	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite -q build/valgrind/core_smoke
 	rm -rf $(SAN)/pkg && mkdir -p $(SAN)/pkg/tracer
 	cp tracer/*.py $(SAN)/pkg/tracer/ && cp $(SAN)/_core*.so $(SAN)/pkg/tracer/
