@@ -14,7 +14,8 @@ scene format's tree, which `tracer.loader` then validates as it does TOML.
 
 Title and features are not in Mitsuba's format: the title is the file's name
 and the features are those the content shows (primitive kinds, lights,
-two-sided, reflection, blend); shadows and interreflection are not guessed.
+two-sided, reflection, blend); shadows and interreflection are not guessed here
+(`tracer conform` adds what a probe render shows: harness.scene_files).
 """
 
 from __future__ import annotations

@@ -32,6 +32,7 @@ from ..output_dir import OutputFolder, claim_folder
 from ..output_file import OutputFile, claim_file
 from ..reproduce import reproduce_command
 from ..results import conform_record, write_json
+from ..scene_files import load_scene_file
 from ..suite import suite_dir
 from ..task_pool import CRASH_REASON, run_tasks
 
@@ -87,7 +88,7 @@ def _judge(task: Task) -> SceneResult | SceneFailure:
     """Conform one scene; an internal error or its time budget comes back as a SceneFailure."""
     path, faults, refresh, variant, keep, allow_outside, timeout, parameters, refs = task
     try:
-        scene = tracer.load_scene(path, allow_outside=allow_outside, parameters=parameters)
+        scene = load_scene_file(Path(path), allow_outside, parameters)
         return conform_scene(
             scene,
             faults=faults,

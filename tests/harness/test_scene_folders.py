@@ -45,3 +45,13 @@ def test_parameters_go_to_a_folders_xml_scenes_only(tmp_path, capsys):
         ("sphere-floor.toml", 64),
         ("sphere-floor.xml", 20),
     ]
+
+
+def test_an_xml_scene_is_judged_on_the_shadows_it_shows(tmp_path):
+    """XML declares no features: the importer names what its content shows, and the
+    probe adds the mask-bearing words (shadow) so those pixels get a verdict of their own;
+    a TOML scene keeps exactly what it declares."""
+    scenes = {s.path.name: s for s in select_scenes([_folder(tmp_path)])}
+    xml, toml = scenes["sphere-floor.xml"].info.features, scenes["sphere-floor.toml"].info.features
+    assert "shadow" in xml and "shadow" not in toml
+    assert xml[: len(toml)] == toml  # the importer's words first, as it named them
