@@ -73,7 +73,7 @@ def main(argv: list[str]) -> int:
     label, command = argv[0], argv[2:]
     logs = Path("build") / "logs"
     logs.mkdir(parents=True, exist_ok=True)
-    path = logs / (re.sub(r"[^A-Za-z0-9._-]+", "-", label) + ".log")
+    path = logs / (re.sub(r"[^A-Za-z0-9]+", "-", label).strip("-") + ".log")
     terminal = sys.stderr.isatty() and not os.environ.get("CI")
     print(f"{label}: started (log: {path})", flush=True)
     start = time.monotonic()
