@@ -25,7 +25,10 @@ def test_off_a_terminal_a_line_a_minute_and_none_for_short_work(monkeypatch):
         clock.now += LOG_INTERVAL_S / 4  # 10 steps of 15 s: 150 s in all
         p(step / 10)
     lines = log.getvalue().splitlines()
-    assert lines == ["scene.toml: reference: 40% after 60 s", "scene.toml: reference: 80% after 120 s"]
+    assert lines == [
+        "scene.toml: reference: 40% after 60 s",
+        "scene.toml: reference: 80% after 120 s",
+    ]
     quick = io.StringIO()
     q = Progress("quick", quick)
     for step in range(1, 101):
