@@ -4,6 +4,8 @@ Each is a fixed number so that a scene from someone else cannot exhaust the
 machine; the error that refuses a scene names the limit.
 """
 
+from . import _core
+
 # 8192 x 8192: a 768 MiB float32 image plus masks, the most a 24 GiB CI box should hold.
 # They bound the images `read_image` decodes too, checked from the file's header.
 MAX_IMAGE_PIXELS = 8192 * 8192
@@ -12,8 +14,8 @@ MAX_IMAGE_SIDE = 16384
 MAX_SPP = 16384
 # Surfaces per path; each adds one mirror bounce. 64 exceeds any visible contribution of k < 1.
 MAX_DEPTH = 64
-# The per-pixel shadow mask holds one bit per light in a 32-bit word.
-MAX_LIGHTS = 32
+# The per-pixel shadow mask holds one bit per light in a 32-bit word (scene.h kMaxLights).
+MAX_LIGHTS: int = _core.MAX_LIGHTS
 # Analytic primitives are tested one by one per ray (no BVH for them).
 MAX_OBJECTS = 10_000
 # Triangles per scene: about 100 bytes each keeps a full scene under 1 GB.

@@ -21,7 +21,7 @@ MAX_SEED = 2**53 - 1
 # RenderResult.decision's codes (render.h PixelDecision): the full spp of a plain
 # render; the pilot's quadrature, kept outright or after verification; the
 # verify samples' mean over a soft edge; the full spp after the pilot.
-DECISIONS = ("full", "kept", "verified", "soft-edge", "refined")
+DECISIONS: tuple[str, ...] = tuple(_core.DECISIONS)  # render.h kDecisionNames
 
 
 class RenderTimeout(TimeoutError):

@@ -11,18 +11,14 @@ from pathlib import Path
 
 import numpy as np
 
+from . import _core
+
 Vec3 = tuple[float, float, float]
 
-# Primitive kinds, in the order of their codes in the per-pixel masks. The names
-# are the feature words (docs/scene-format.md), so a mask names the feature it gates.
-PRIMITIVE_KINDS: tuple[str, ...] = (
-    "sphere",
-    "plane",
-    "cylinder-infinite",
-    "cylinder-finite",
-    "triangle",
-    "mesh",
-)
+# Primitive kinds, in the order of their codes in the per-pixel masks, as the core
+# names them (scene.h kKindNames). The names are the feature words
+# (docs/scene-format.md), so a mask names the feature it gates.
+PRIMITIVE_KINDS: tuple[str, ...] = tuple(_core.KINDS)
 KIND_CODE: dict[str, int] = {name: code for code, name in enumerate(PRIMITIVE_KINDS)}
 
 FALLOFFS: tuple[str, ...] = ("inverse-square", "none")

@@ -86,7 +86,8 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
         s.materials.push_back({vec_at(materials, i, 0), materials(i, 3), vec_at(materials, i, 4),
                                materials(i, 7) != 0.0});
     require_columns(lights, 6, "lights");
-    if (lights.shape(0) > size_t(kMaxLights)) throw std::invalid_argument("at most 32 lights");
+    if (lights.shape(0) > size_t(kMaxLights))
+        throw std::invalid_argument("at most " + std::to_string(kMaxLights) + " lights");
     for (size_t i = 0; i < lights.shape(0); ++i)
         s.lights.push_back({vec_at(lights, i, 0), vec_at(lights, i, 3) * faults.light_scale});
     require_columns(camera, 12, "camera");
@@ -165,10 +166,20 @@ nb::ndarray<nb::numpy, int32_t> batch(Rows origins, Rows directions, Query query
     return to_numpy(std::move(out), {n});
 }
 
+nb::tuple names(const char *const *list, int count) {
+    nb::list out;
+    for (int i = 0; i < count; ++i) out.append(nb::str(list[i]));
+    return nb::tuple(out);
+}
+
 }  // namespace
 
 NB_MODULE(_core, m) {
     m.doc() = "C++ core of the Whitted tracer";
+    // The core's constants, read by the Python package rather than copied there.
+    m.attr("MAX_LIGHTS") = kMaxLights;
+    m.attr("KINDS") = names(kKindNames, kKindCount);
+    m.attr("DECISIONS") = names(kDecisionNames, kDecisionCount);
     nb::class_<Faults>(m, "Faults")
         .def(nb::init<>())
         .def_rw("flip_winding", &Faults::flip_winding)

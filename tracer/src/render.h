@@ -63,6 +63,10 @@ enum PixelDecision : uint8_t {
     kSoftEdge,  // the verify samples' mean, over an edge of little contrast
     kRefined,   // the full spp, after the pilot
 };
+constexpr int kDecisionCount = 5;
+// Their names, in code order: tracer.DECISIONS (exported by bindings.cpp).
+constexpr const char *kDecisionNames[kDecisionCount] = {"full", "kept", "verified", "soft-edge",
+                                                        "refined"};
 
 // A render running on worker threads. start() returns at once; wait() blocks until
 // it ends or for at most a timeout, so the caller can poll for progress and cancellation.

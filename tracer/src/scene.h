@@ -24,6 +24,10 @@ namespace tracer {
 // Codes of the primitive kinds; tracer.scene.PRIMITIVE_KINDS lists them in this order.
 enum Kind : int { kSphere = 0, kPlane, kCylinderInfinite, kCylinderFinite, kTriangle, kMesh };
 constexpr int kKindCount = 6;
+// The kinds' names, in code order: the feature words of docs/scene-format.md, and
+// what the Python package reads as tracer.PRIMITIVE_KINDS (exported by bindings.cpp).
+constexpr const char *kKindNames[kKindCount] = {"sphere",          "plane",    "cylinder-infinite",
+                                                "cylinder-finite", "triangle", "mesh"};
 
 struct Material {
     Vec3 color;         // diffuse albedo
