@@ -249,6 +249,7 @@ void Bvh::build(TriangleSet &tris) {
     }
     tris.indices.swap(indices);
     tris.group.swap(group);
+    tris.source = b.order;
     tris.compute_normals();
     // The built tree as nodes holding their children's boxes; a lone leaf as no node.
     const BuildNode &root = b.nodes[0];
@@ -273,10 +274,16 @@ bool test_leaf(const TriangleSet &tris, const Ray &ray, const ShearedRay &sheare
         if (i == skip_tri) continue;
         if (kAnyHit && tris.groups[tris.group[i]].kind == skip_kind) continue;
         Vec3 v0 = tris.vertex(i, 0), v1 = tris.vertex(i, 1), v2 = tris.vertex(i, 2);
+        // A tie at equal t goes to the triangle first in the scene's order, whatever
+        // order the traversal takes: one before the nearest so far may also hit at
+        // range.hi.
+        Interval r = range;
+        if (!kAnyHit && found && tris.rank(i) < tris.rank(tri))
+            r.hi = std::nextafter(range.hi, kInfinity);
         double t;
         bool hit = test == TriangleTest::kWatertight
-                       ? intersect_watertight(ray, sheared, v0, v1, v2, range, t)
-                       : tutorial::triangle(ray, v0, v1, v2, range, t);
+                       ? intersect_watertight(ray, sheared, v0, v1, v2, r, t)
+                       : tutorial::triangle(ray, v0, v1, v2, r, t);
         if (!hit) continue;
         found = true;
         tri = i;

@@ -68,8 +68,12 @@ struct TriangleSet {
     std::vector<int32_t> group;    // per triangle, into `groups`
     std::vector<TriangleGroup> groups;
     std::vector<Vec3> normals;  // per triangle, from compute_normals()
+    // Per triangle, its index in the scene's order before an acceleration structure
+    // reordered them (empty: not reordered); ties at equal t go to the lowest.
+    std::vector<int32_t> source;
 
     size_t size() const { return group.size(); }
+    int32_t rank(size_t tri) const { return source.empty() ? int32_t(tri) : source[tri]; }
     Vec3 vertex(size_t tri, int corner) const { return vertices[indices[3 * tri + corner]]; }
 
     // The unit normal (v2 - v1) x (v3 - v1) of every triangle, stored once: a hit
