@@ -168,6 +168,11 @@ def _add_conform(sub) -> None:
     p.add_argument("--hard-cases", metavar="FILE", help="show this harness.hardcases --json table")
     p.add_argument("--mutation", metavar="FILE", help="show this harness.mutation --json record")
     p.add_argument(
+        "--shard",
+        metavar="I/N",
+        help="run only part I of N of the selected scenes (disjoint, covering: a CI matrix)",
+    )
+    p.add_argument(
         "--bench-history",
         metavar="DIR",
         help="plot the benches of this history folder over commits (tracer bench --history)",
@@ -364,6 +369,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         import tracer
 
         from .commands.conform import run_conform
+        from .shards import parse_shard
 
         for fault in args.plant_fault:
             if fault not in tracer.FAULTS:
@@ -390,6 +396,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             github=args.github,
             parameters=parse_defines(args.define),
             refs=args.refs,
+            shard=parse_shard(args.shard) if args.shard else None,
         )
         return _suite_status(suite)
     if args.command == "refs":

@@ -33,6 +33,7 @@ from ..output_file import OutputFile, claim_file
 from ..reproduce import reproduce_command
 from ..results import conform_record, write_json
 from ..scene_files import load_scene_file
+from ..shards import select_shard
 from ..suite import suite_dir
 from ..task_pool import CRASH_REASON, run_tasks
 
@@ -240,6 +241,7 @@ def run_conform(
     github: bool = False,
     parameters: dict[str, str] | None = None,
     refs: str | Path | None = None,
+    shard: tuple[int, int] | None = None,
 ) -> SuiteResult:
     """Run the suite over `scenes` (default: the folder `suite`, else the packaged suite,
     `harness.suite`), print the table, write results (`json_path`, `junit`, `github`).
@@ -252,7 +254,8 @@ def run_conform(
     they are checked before any scene renders.
     `parameters` are the ``-D`` values of the XML scenes. With `refs`, the references
     are read from that store (`harness.reference_store`), with no Mitsuba: every scene's
-    entry is checked first, and a missing or stale one is refused (`BadInputs`).
+    entry is checked first, and a missing or stale one is refused (`BadInputs`). With
+    `shard` (I, N), only that part of the selected scenes runs (`harness.shards`).
     """
     from ..report_inputs import read_report_inputs
 
@@ -278,6 +281,12 @@ def run_conform(
         raise UsageError(str(err)) from None
     if not selected:
         raise UsageError("no scenes selected")
+    if shard is not None:
+        total = len(selected)
+        selected = select_shard(selected, *shard)
+        print(f"shard {shard[0]}/{shard[1]}: {len(selected)} of {total} scenes")
+        if not selected:
+            raise UsageError(f"--shard {shard[0]}/{shard[1]}: no scene of {total} falls in it")
     if refs is not None:
         _check_refs(refs, selected, refresh, variant)
     outputs = _claim_outputs(selected, report, json_path, junit, github)  # before any render
