@@ -466,7 +466,7 @@ def _mesh(ctx: _Ctx, body: dict[str, Any], material: str) -> Mesh:
         raise fctx.fail(f"cannot resolve '{name}': {err}") from None
     if not ctx.allow_outside and not path.is_relative_to(folder):
         raise fctx.fail(f"'{name}' leaves the scene's folder (pass --allow-outside to permit it)")
-    if path.suffix.lower() not in MESH_SUFFIXES:
+    if Path(name).suffix.lower() not in MESH_SUFFIXES:  # the name's: a link may name a device
         raise fctx.fail(f"expected a .obj or .ply mesh file, got '{name}'")
     data = _mesh_data(fctx, name, path)
     meshes = ctx.meshes

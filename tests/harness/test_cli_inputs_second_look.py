@@ -102,3 +102,13 @@ def test_a_folder_that_was_there_stays_even_when_empty(tmp_path, capsys):
     kept.mkdir()
     assert main(["render", str(SCENE), "-o", str(kept / "o.png"), "--timeout", "1e-6"]) == 124
     assert kept.is_dir() and not any(kept.iterdir())
+
+
+def test_a_mesh_link_to_a_device_is_named_for_what_it_is(tmp_path, capsys):
+    text = (REPO / "scenes" / "mesh-torus.toml").read_text()
+    assert "meshes/torus.obj" in text
+    (tmp_path / "zero.ply").symlink_to("/dev/zero")
+    (tmp_path / "s.toml").write_text(text.replace("meshes/torus.obj", "zero.ply"))
+    with guard():
+        assert main(["validate", "--allow-outside", str(tmp_path / "s.toml")]) == 2
+    assert "zero.ply: is a character device, expected a regular file" in _one_error_line(capsys)
