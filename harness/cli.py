@@ -477,18 +477,30 @@ def _remove_empty_created_folders() -> None:
         atomic.remove_empty_created_folders()
 
 
+# An error line longer than this (a hostile 5,000-character value quoted back) is
+# cut in its middle: its start names the file and key, its end the reason.
+MAX_ERROR_LINE = 600
+
+
 def _one_line(text: str) -> str:
-    return " ".join(str(text).split()) or "(no message)"
+    return _bounded(" ".join(str(text).split()) or "(no message)")
+
+
+def _bounded(line: str) -> str:
+    if len(line) <= MAX_ERROR_LINE:
+        return line
+    half = MAX_ERROR_LINE // 2
+    return f"{line[:half]} [... {len(line) - 2 * half} characters ...] {line[-half:]}"
 
 
 def _failed(err: Exception, command: str, debug: bool) -> int:
     """The exit status of an error: one line on stderr per refused input, or per bug."""
     if isinstance(err, BadInputs):
         for e in err.errors:
-            print(f"tracer: error: {e}", file=sys.stderr)
+            print(f"tracer: error: {_bounded(str(e))}", file=sys.stderr)
         return EXIT_BAD_INPUT
     if _user_error(err):
-        print(f"tracer: error: {err}", file=sys.stderr)
+        print(f"tracer: error: {_bounded(str(err))}", file=sys.stderr)
         return EXIT_BAD_INPUT
     if _is_timeout(err):
         print(f"tracer: stopped: {err} (--timeout); nothing written", file=sys.stderr)

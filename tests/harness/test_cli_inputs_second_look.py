@@ -112,3 +112,10 @@ def test_a_mesh_link_to_a_device_is_named_for_what_it_is(tmp_path, capsys):
     with guard():
         assert main(["validate", "--allow-outside", str(tmp_path / "s.toml")]) == 2
     assert "zero.ply: is a character device, expected a regular file" in _one_error_line(capsys)
+
+
+def test_an_error_quoting_a_huge_value_stays_a_readable_line(tmp_path, capsys):
+    a, b = _two_images(tmp_path)
+    assert main(["compare", str(a), str(b), "--gate", "ssim>=" + "9" * 5000 + "x"]) == 2
+    line = _one_error_line(capsys)
+    assert len(line) < 800 and line.startswith("tracer: error: --gate") and "characters ...]" in line
