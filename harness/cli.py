@@ -420,6 +420,9 @@ def _dispatch(args: argparse.Namespace) -> int:
         if args.compare:
             from .commands.bench import compare_benches
 
+            if args.scenes or args.generate is not None:
+                raise UsageError("--compare: compares two stored benches and runs none")
+
             return EXIT_GATE_FAILED if compare_benches(*args.compare, args.history) else EXIT_OK
         reference_spp = REFERENCE_SPP if args.reference_spp is None else args.reference_spp
         run_bench(
