@@ -118,4 +118,5 @@ def test_an_error_quoting_a_huge_value_stays_a_readable_line(tmp_path, capsys):
     a, b = _two_images(tmp_path)
     assert main(["compare", str(a), str(b), "--gate", "ssim>=" + "9" * 5000 + "x"]) == 2
     line = _one_error_line(capsys)
-    assert len(line) < 800 and line.startswith("tracer: error: --gate") and "characters ...]" in line
+    assert len(line) < 800 and line.startswith("tracer: error: --gate")
+    assert "characters ...]" in line
