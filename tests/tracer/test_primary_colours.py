@@ -57,3 +57,31 @@ def test_a_primary_coloured_sphere_is_lit_in_a_mirror(colour):
     )
     others = [c for c in range(3) if c != channel]
     assert np.abs(both[..., others]).max() == 0.0, "light of another channel appeared"
+
+
+def _two_mirrors(colour: list[float]) -> tracer.Scene:
+    mirror = {"color": colour, "reflectivity": 1.0, "mirror_color": [0.9, 0.9, 0.9]}
+    return tracer.load_dict(
+        {
+            "scene": {"title": "mirrors", "features": ["sphere", "point-light", "reflection"]},
+            "camera": {"position": [0, 0, -6], "look_at": [0, 0, 0], "fov": 40, "width": 32,
+                       "height": 32},
+            "render": {"spp": 4, "max_depth": 6},
+            "materials": {"mirror": mirror},
+            "lights": [{"position": [0, 4, -4], "intensity": 30.0}],
+            "objects": [
+                {"type": "sphere", "center": [-1.1, 0, 0], "radius": 1.0, "material": "mirror"},
+                {"type": "sphere", "center": [1.1, 0, 0], "radius": 1.0, "material": "mirror"},
+            ],
+        }
+    )  # fmt: skip
+
+
+def test_a_perfect_mirror_of_any_colour_casts_no_shadow_rays_past_the_first_hit():
+    """A perfect mirror (k = 1) shows no direct light whatever its colour: past the first
+    hit, where no mask records them, its shadow rays are not traced, so a coloured one
+    costs exactly the rays of a black one, and gives the same image."""
+    black = tracer.render(_two_mirrors([0.0, 0.0, 0.0]))
+    coloured = tracer.render(_two_mirrors([0.8, 0.3, 0.1]))
+    assert coloured.rays == black.rays
+    assert np.array_equal(coloured.image, black.image)
