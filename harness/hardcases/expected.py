@@ -48,10 +48,13 @@ def measured(value: float, why: str) -> Expect:
 
 
 # Mitsuba's LLVM kernels and Embree's are chosen by the host CPU's instruction set, so
-# on another CPU a few of its rays may land otherwise (measured on one CPU only): its
-# nonzero figures hold within this relative band; where it is right on every ray (0),
-# it must stay so. The reference's column, never the tracer's.
-MITSUBA_CPU_BAND = 0.10
+# on another CPU a few of its rays land otherwise: its nonzero figures hold within this
+# relative band; where it is right on every ray (0), it must stay so. The reference's
+# column, never the tracer's. Measured on two machines of this workplace: the values
+# below (an earlier CPU) and, on an AMD EPYC with AVX2 and no AVX-512, coplanar-floors
+# 1.667e-07 (+15.8%) and occluder-near-light-1e-3 1.35 (-12.9%), every other figure the
+# same; 10% failed there, so the band covers the spread seen with room to spare.
+MITSUBA_CPU_BAND = 0.25
 
 
 def mitsuba(value: float, why: str = "right on every ray") -> Expect:
