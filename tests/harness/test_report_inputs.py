@@ -170,9 +170,13 @@ def _make_conform(tmp_path: Path, hard_status: int, *variables: str) -> str:
     """The arguments `make conform` gives tracer conform, with both programs stand-ins
     (the hard-case run exits `hard_status`) and setup taken as done."""
     log = tmp_path / "log"
-    for name, status in (("python", hard_status), ("tracer", 0)):
-        (tmp_path / name).write_text(f'#!/bin/sh\necho {name} "$@" >> {log}\nexit {status}\n')
-        (tmp_path / name).chmod(0o755)
+    # The stand-in python exits `hard_status` for the hard cases and 0 for the report.
+    script = (
+        f'#!/bin/sh\necho python "$@" >> {log}\n'
+        f'case "$2" in harness.hardcases) exit {hard_status};; esac\nexit 0\n'
+    )
+    (tmp_path / "python").write_text(script)
+    (tmp_path / "python").chmod(0o755)
     run = subprocess.run(
         ["make", "-s", "-C", str(ROOT), "-o", "setup", "-o", "build/.setup-done", "conform",
          f"PYTHON={tmp_path / 'python'}", f"REPORT={tmp_path / 'r'}", *variables],
@@ -185,7 +189,8 @@ def _make_conform(tmp_path: Path, hard_status: int, *variables: str) -> str:
 
 def test_make_conform_names_the_files_it_shows(tmp_path):
     table = f"--hard-cases {tmp_path / 'r' / 'hard-cases.json'}"
-    assert _make_conform(tmp_path, 0) == f"tracer conform --report {tmp_path / 'r'} {table}"
+    report = f"python -m harness.cli conform --report {tmp_path / 'r'} {table}"
+    assert _make_conform(tmp_path, 0) == report
     assert _make_conform(tmp_path, 1).endswith(table)  # a failed case: the table is written
     assert "--hard-cases" not in _make_conform(tmp_path, 2)  # no table written
     line = _make_conform(tmp_path, 0, "BENCH=b/bench.json")
