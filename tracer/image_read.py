@@ -235,6 +235,10 @@ def _transfer(fmt: _Format, spec, integer: bool) -> tuple[str, Callable[[np.ndar
     return "sRGB-encoded", srgb_decode
 
 
+# The EXIF orientations that swap width and height (a transpose in `_orient`).
+_TRANSPOSING = (5, 6, 7, 8)
+
+
 def _orient(image: np.ndarray, orientation: int) -> np.ndarray:
     """Stored rows as displayed, for EXIF orientations 1-8 (TIFF, HDR)."""
     turns = {
@@ -322,6 +326,18 @@ def _decode(path: Path, fmt: _Format, layer: str | None) -> DecodedImage:
     return DecodedImage(np.ascontiguousarray(rgb), summary, tuple(notes))
 
 
+def _format_of(path: Path) -> _Format | None:
+    """The format `path` names by its suffix (None: .npy), once it is a regular file."""
+    check_regular(path)
+    suffix = path.suffix.lower()
+    if suffix == ".npy":
+        return None
+    fmt = _FORMATS.get(suffix)
+    if fmt is None:
+        raise ImageReadError(f"{path}: expected an image file ({', '.join(READ_SUFFIXES)})")
+    return fmt
+
+
 def decode_image(path: str | Path, layer: str | None = None) -> DecodedImage:
     """Read an image file (see the module's table) with a summary and notes of what was done.
 
@@ -331,16 +347,12 @@ def decode_image(path: str | Path, layer: str | None = None) -> DecodedImage:
     (``diffuse`` for ``diffuse.R``, ``diffuse.G``, ...).
     """
     path = Path(path)
-    suffix = path.suffix.lower()
     try:
-        check_regular(path)
-        if suffix == ".npy":
+        fmt = _format_of(path)
+        if fmt is None:
             image = np.asarray(_read_npy(path), dtype=np.float32)
             summary = f"{image.shape[1]} x {image.shape[0]} .npy"
             return DecodedImage(image, summary, ("linear, as stored",))
-        fmt = _FORMATS.get(suffix)
-        if fmt is None:
-            raise ImageReadError(f"{path}: expected an image file ({', '.join(READ_SUFFIXES)})")
         return _decode(path, fmt, layer)
     except InputFileError as err:
         raise ImageReadError(f"{path}: {err}") from None
@@ -353,22 +365,18 @@ def image_size(path: str | Path) -> tuple[int, int]:
     before either is decoded); raises ImageReadError as `decode_image` does.
     """
     path = Path(path)
-    suffix = path.suffix.lower()
     try:
-        check_regular(path)
-        if suffix == ".npy":
+        fmt = _format_of(path)
+        if fmt is None:
             with open_regular(path) as f:
                 shape = _npy_header(path, f)[0]
             return shape[1], shape[0]
-        fmt = _FORMATS.get(suffix)
-        if fmt is None:
-            raise ImageReadError(f"{path}: expected an image file ({', '.join(READ_SUFFIXES)})")
         _check_head(path, fmt)
         with _opened(path, fmt) as inp:
             spec = inp.spec()
             _check_header(path, spec)
         size = spec.full_width, spec.full_height
-        transposed = spec.get_int_attribute("Orientation", 1) in (5, 6, 7, 8)
+        transposed = spec.get_int_attribute("Orientation", 1) in _TRANSPOSING
         return size[::-1] if transposed else size
     except InputFileError as err:
         raise ImageReadError(f"{path}: {err}") from None

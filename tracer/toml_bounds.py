@@ -14,6 +14,7 @@ one dot, so values never reach the limit).
 from __future__ import annotations
 
 import re
+import tomllib
 
 import numpy as np
 
@@ -90,8 +91,6 @@ def parse_bounded_toml(text: str) -> dict:
     Every TOML file the tool reads (scenes, gates files) goes through here, so a
     bomb gets the same refusal wherever it is handed in.
     """
-    import tomllib
-
     violation = toml_bound_violation(text)
     if violation:
         raise ValueError(violation)
