@@ -10,16 +10,11 @@ from pathlib import Path
 import numpy as np
 
 from harness.cli import main
+from tests.harness.test_cli_inputs import one_error_line
 from tests.hostile import guard, png_declaring
 
 REPO = Path(__file__).parents[2]
 SCENE = REPO / "scenes" / "sphere-one-light.toml"
-
-
-def _one_error_line(capsys) -> str:
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1, err
-    return err.strip()
 
 
 def test_a_hex_integer_past_pythons_digit_limit_is_one_line(tmp_path, capsys):
@@ -27,7 +22,7 @@ def test_a_hex_integer_past_pythons_digit_limit_is_one_line(tmp_path, capsys):
     scene.write_text(SCENE.read_text().replace("spp = 256", "spp = 0x" + "f" * 3580))
     with guard():
         assert main(["validate", str(scene)]) == 2
-    assert "render.spp" in _one_error_line(capsys)
+    assert "render.spp" in one_error_line(capsys)
 
 
 def _gates_file(tmp_path: Path, value: str) -> Path:
@@ -48,14 +43,14 @@ def test_a_gates_file_nested_deeply_is_one_line(tmp_path, capsys):
     a, b = _two_images(tmp_path)
     with guard():
         assert main(["compare", str(a), str(b), "--gates", str(gates)]) == 2
-    assert str(gates) in _one_error_line(capsys)
+    assert str(gates) in one_error_line(capsys)
 
 
 def test_a_gates_file_number_past_a_double_is_one_line(tmp_path, capsys):
     gates = _gates_file(tmp_path, "9" * 400)
     a, b = _two_images(tmp_path)
     assert main(["compare", str(a), str(b), "--gates", str(gates)]) == 2
-    assert "gate.ssim_min: expected a finite number" in _one_error_line(capsys)
+    assert "gate.ssim_min: expected a finite number" in one_error_line(capsys)
 
 
 def test_a_mesh_transform_that_overflows_prints_only_its_error(tmp_path, capsys):
@@ -67,7 +62,7 @@ def test_a_mesh_transform_that_overflows_prints_only_its_error(tmp_path, capsys)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # numpy's overflow warning would reach stderr
         assert main(["validate", str(tmp_path / "m.toml")]) == 2
-    assert "transform" in _one_error_line(capsys)
+    assert "transform" in one_error_line(capsys)
 
 
 def test_compare_prints_image_names_quoted(tmp_path, capsys):
@@ -85,7 +80,7 @@ def test_compare_refuses_images_of_two_sizes_before_decoding_either(tmp_path, ca
     _, small = _two_images(tmp_path)
     with guard():
         assert main(["compare", str(big), str(small)]) == 2
-    assert "is 4000 x 4000 pixels but" in _one_error_line(capsys)
+    assert "is 4000 x 4000 pixels but" in one_error_line(capsys)
 
 
 def test_a_refused_run_leaves_no_folder_it_created(tmp_path, capsys):
@@ -111,12 +106,12 @@ def test_a_mesh_link_to_a_device_is_named_for_what_it_is(tmp_path, capsys):
     (tmp_path / "s.toml").write_text(text.replace("meshes/torus.obj", "zero.ply"))
     with guard():
         assert main(["validate", "--allow-outside", str(tmp_path / "s.toml")]) == 2
-    assert "zero.ply: is a character device, expected a regular file" in _one_error_line(capsys)
+    assert "zero.ply: is a character device, expected a regular file" in one_error_line(capsys)
 
 
 def test_an_error_quoting_a_huge_value_stays_a_readable_line(tmp_path, capsys):
     a, b = _two_images(tmp_path)
     assert main(["compare", str(a), str(b), "--gate", "ssim>=" + "9" * 5000 + "x"]) == 2
-    line = _one_error_line(capsys)
+    line = one_error_line(capsys)
     assert len(line) < 800 and line.startswith("tracer: error: --gate")
     assert "characters ...]" in line

@@ -8,15 +8,10 @@ import numpy as np
 import pytest
 
 from harness.cli import main
+from tests.harness.test_cli_inputs import one_error_line
 
 XML = Path(__file__).parents[1] / "tracer" / "xml"
 FIRST = XML / "docs-style-first.xml"  # $spp and $res, with <default>s of 16 and 48
-
-
-def _one_error_line(capsys) -> str:
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1, err
-    return err.strip()
 
 
 def test_render_takes_parameters_over_the_files_defaults(tmp_path, capsys):
@@ -37,18 +32,18 @@ def test_render_takes_parameters_over_the_files_defaults(tmp_path, capsys):
 )
 def test_bad_parameters_are_one_line_and_exit_2(capsys, define, words):
     assert main(["validate", str(FIRST), "-D", define]) == 2
-    assert words in _one_error_line(capsys)
+    assert words in one_error_line(capsys)
 
 
 def test_a_parameter_given_twice_is_refused(capsys):
     assert main(["validate", str(FIRST), "-D", "res=8", "-D", "res=9"]) == 2
-    assert "-D: res is given twice" in _one_error_line(capsys)
+    assert "-D: res is given twice" in one_error_line(capsys)
 
 
 def test_a_toml_scene_takes_no_parameters(tmp_path, capsys):
     toml = XML / "sphere-floor.toml"
     assert main(["render", str(toml), "-o", str(tmp_path / "x.npy"), "-D", "res=8"]) == 2
-    assert "apply only to Mitsuba XML scenes" in _one_error_line(capsys)
+    assert "apply only to Mitsuba XML scenes" in one_error_line(capsys)
     # validate and conform give -D to the XML scenes among theirs, as a folder's
     assert main(["validate", str(toml), str(FIRST), "-D", "res=8"]) == 0
 
