@@ -172,7 +172,8 @@ class Judge:
         return [f"FLIP mean {metrics.flip:.4f} exceeds the gate of {limit:g}"]
 
 
-def _judge_feature(feature: str, j: Judge) -> FeatureVerdict:
+def judge_feature(feature: str, j: Judge) -> FeatureVerdict:
+    """One feature's verdict, inside the union of both sides' masks for it."""
     mine, theirs = feature_mask(feature, j.tracer), feature_mask(feature, j.reference)
     metrics, predicted, bias, excess, failures = j.judge(mine | theirs)
     failures = [f"{feature}: {f}" for f in failures]
@@ -193,8 +194,16 @@ def _judge_feature(feature: str, j: Judge) -> FeatureVerdict:
     )
 
 
-def _tracer_estimate(
-    scene: tracer.Scene, spp, faults, adaptive, left=lambda: None
+def judge_pair(scene: tracer.Scene, a: Estimate, b: Estimate, flip: bool = True) -> Judge:
+    """The judge of estimate `a` against `b` under `scene`'s gates."""
+    exposure = scene.gate.exposure
+    maps = compare_images(a.image, b.image, exposure, flip=flip)
+    predicted = predicted_maps(a.pair, b.pair, exposure)
+    return Judge(a, b, maps, predicted, limits_for(scene.gate))
+
+
+def tracer_estimate(
+    scene: tracer.Scene, spp=None, faults=(), adaptive=False, left=lambda: None
 ) -> tuple[Estimate, object]:
     """The judged render (seed SUITE_SEED) and its noise replica from a second seed;
     `left()` is the time budget left for each render (None: no limit)."""
@@ -240,8 +249,8 @@ def _reference_halves(scene: tracer.Scene, halves, variant, refresh, refs) -> li
     ]
 
 
-def _reference_estimate(
-    scene: tracer.Scene, halves, variant, refresh, refs=None
+def reference_estimate(
+    scene: tracer.Scene, halves, variant=None, refresh=False, refs=None
 ) -> tuple[Estimate, dict]:
     """The mean of two independent halves, their replica and masks' union."""
     a, b = _reference_halves(scene, halves, variant, refresh, refs)
@@ -301,22 +310,21 @@ def conform_scene(
     def left() -> float | None:
         return None if deadline is None else max(deadline - time.monotonic(), 1e-3)
 
-    mine, result = _tracer_estimate(scene, spp, faults, adaptive, left)
+    mine, result = tracer_estimate(scene, spp, faults, adaptive, left)
     halves = reference_halves(scene, spp, reference_spp)
     if refs is not None:
-        theirs, about = _reference_estimate(scene, halves, variant, refresh, refs)
+        theirs, about = reference_estimate(scene, halves, variant, refresh, refs)
     else:
         from reference.render import time_budget
 
         with time_budget(left()):
-            theirs, about = _reference_estimate(scene, halves, variant, refresh)
+            theirs, about = reference_estimate(scene, halves, variant, refresh)
     exposure = scene.gate.exposure
-    maps = compare_images(mine.image, theirs.image, exposure, flip=True)
-    predicted = predicted_maps(mine.pair, theirs.pair, exposure)
-    j = Judge(mine, theirs, maps, predicted, limits_for(scene.gate))
+    j = judge_pair(scene, mine, theirs)
+    maps = j.maps
     overall, overall_predicted, overall_bias, overall_excess, image_failures = j.judge(None)
     failures = [f"image: {f}" for f in image_failures]
-    verdicts = {f: _judge_feature(f, j) for f in scene.info.features}
+    verdicts = {f: judge_feature(f, j) for f in scene.info.features}
     for v in verdicts.values():
         failures += v.failures
     images = {}

@@ -6,10 +6,12 @@ draws a population of the scene generator's `small` profile (the seed is drawn
 when not given, and printed first, so the figures can be reproduced), runs the
 correct tracer through the conformance verdict at each spp and counts the
 scenes whose verdict fails. Each failing scene is then put to the float64
-oracle (`harness.threeway`, at the scene's size and `ORACLE_SPP`): where the
+oracle (`harness.arbiter`: the verdict's own tests, tracer against oracle and
+reference against oracle, inside the failed features' masks): where the
 oracle sides with the tracer, the reference diverges there (Mitsuba's own
-floor, such as its float32 ray offset far from the origin) and the failure is
-a true one, of the reference; every other failure is a false alarm. With
+floor, such as its float32 ray offset far from the origin or leaking light
+into contact shadows) and the failure is a true one, of the reference; every
+other failure is a false alarm. With
 `--faults` it also plants every fault on every scene it changes
 (`harness.fault_catch`) and counts the ones caught. Exit 1 on any false alarm
 or missed fault.
@@ -25,44 +27,54 @@ from collections.abc import Sequence
 
 import tracer
 
-from .conform import conform_scene
+from .arbiter import IMAGE, Arbitration, arbitrate, verdict
+from .conform import SceneResult, conform_scene
 from .fault_catch import summary, trials
 from .scenegen import generate
-from .threeway import compare_three
-
-# The oracle's spp when it arbitrates a failed verdict: its noise must sit well
-# under the divergences it is asked about (Delta E 0.1 and more).
-ORACLE_SPP = 64
 
 
-def _failed_spps(scene: tracer.Scene, spps: Sequence[int]) -> dict[int, list[str]]:
+def _failed_spps(scene: tracer.Scene, spps: Sequence[int]) -> dict[int, SceneResult]:
+    """spp -> the failed verdict, for each spp whose verdict fails."""
     out = {}
     for spp in spps:
         result = conform_scene(scene, spp=spp)
         if not result.passed:
-            out[spp] = list(result.failures)
+            out[spp] = result
     return out
 
 
+def _failed_features(result: SceneResult) -> list[str]:
+    image = [IMAGE] if any(f.startswith(f"{IMAGE}: ") for f in result.failures) else []
+    return image + result.failed_features
+
+
+def _describe(name: str, arbitrations: Sequence[Arbitration], outcome: str) -> str:
+    label = "REFERENCE DIVERGES" if outcome == "tracer" else "FALSE ALARM"
+    parts = []
+    for a in arbitrations:
+        tracer_side = "; ".join(a.tracer_failures) or "passes"
+        reference_side = "; ".join(a.reference_failures) or "passes"
+        parts.append(
+            f"{a.spp} spp, {', '.join(a.features)} failed; against the oracle the tracer "
+            f"{tracer_side[:200]}, the reference {reference_side[:200]}"
+        )
+    return f"{label} {name} (oracle sides with: {outcome}): " + " | ".join(parts)
+
+
 def false_alarms(scenes: Sequence[tracer.Scene], spps: Sequence[int]) -> tuple[list, list]:
-    """(false alarms, reference divergences): failed verdicts, told apart by the oracle."""
+    """(false alarms, reference divergences): failed verdicts, told apart by the oracle
+    judging each side alone inside the failed features' masks (`harness.arbiter`)."""
     alarms, divergences = [], []
     for i, scene in enumerate(scenes):
         failed = _failed_spps(scene, spps)
         if not failed:
             print(f"pass {scene.path.name} ({i + 1} of {len(scenes)})", flush=True)
             continue
-        cam = scene.camera
-        three = compare_three(scene, cam.width, cam.height, ORACLE_SPP, mitsuba=True)
-        which = divergences if three.sides_with == "tracer" else alarms
-        which.append((scene.path.name, sorted(failed), three))
-        label = "REFERENCE DIVERGES" if which is divergences else "FALSE ALARM"
-        print(
-            f"{label} {scene.path.name} at {sorted(failed)} spp (oracle: T-O "
-            f"{three.tracer_oracle:.3f}, M-O {three.mitsuba_oracle:.3f}, noise "
-            f"{three.oracle_noise:.3f}): " + "; ".join(failed[min(failed)])[:400],
-            flush=True,
-        )
+        arbitrations = arbitrate(scene, {spp: _failed_features(r) for spp, r in failed.items()})
+        outcome = verdict(arbitrations)
+        which = divergences if outcome == "tracer" else alarms
+        which.append((scene.path.name, sorted(failed), arbitrations))
+        print(_describe(scene.path.name, arbitrations, outcome), flush=True)
     return alarms, divergences
 
 
