@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import sys
+import warnings
 
 LOGGER = "tracer"
 # -q -> WARNING, none -> INFO, -v -> DEBUG.
@@ -26,3 +27,10 @@ def setup_logging(verbosity: int) -> None:
     handler.setFormatter(logging.Formatter("tracer: %(message)s"))
     logger.addHandler(handler)
     logger.propagate = False
+    warnings.formatwarning = _one_line_warning
+
+
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    """A warning as the command line shows it: one line, no source location (the
+    message names the file and key it is about)."""
+    return f"tracer: warning: {' '.join(str(message).split())}\n"

@@ -22,6 +22,7 @@ second render must not start beside an abandoned kernel.
 from __future__ import annotations
 
 import math
+import re
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -38,6 +39,7 @@ from reference.file_scene import file_scene, sampler_kind
 from reference.integrator import mask_channel_names, register
 from reference.key import is_file_scene
 from reference.variant import choose_variant
+from tracer.errors import SceneError
 from tracer.render import RenderTimeout
 from tracer.scene import KIND_CODE, PRIMITIVE_KINDS, Scene
 
@@ -271,6 +273,29 @@ def _mitsuba_scene(scene: Scene, spp: int, seed: int, sampler: str) -> tuple[obj
         return mi_scene, pass_spp(spp, pixels, sampler_kind(mi_scene))
     per_pass = pass_spp(spp, pixels, sampler)
     return load_scene_dict(scene_to_dict(scene, per_pass, seed, sampler)), per_pass
+
+
+def _mitsuba_message(err: Exception) -> str:
+    """Mitsuba's error on one line, without its source location ("[parser.cpp:444] ")."""
+    text = " ".join(str(err).split())
+    return re.sub(r"^\[[\w.]+:\d+\]\s*", "", text)
+
+
+def check_readable(scene: Scene, variant: str | None = None) -> None:
+    """Raise `SceneError` naming the file when Mitsuba cannot read a scene that was
+    read from an XML file (a property our reader does not use, say); nothing renders.
+    Any other scene is converted from the model and always reads."""
+    if not is_file_scene(scene):
+        return
+    choose_variant(variant)
+    register()
+    try:
+        file_scene(scene)
+    except SceneError:
+        raise
+    except RuntimeError as err:
+        message = f"Mitsuba cannot read it: {_mitsuba_message(err)}"
+        raise SceneError(scene.path, "", message) from None
 
 
 def render_reference(

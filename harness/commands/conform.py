@@ -194,6 +194,24 @@ def _check_refs(refs, scenes: Sequence[tracer.Scene], refresh: bool, variant) ->
         raise BadInputs([UsageError(p) for p in problems if p])
 
 
+def _check_mitsuba_reads(scenes: Sequence[tracer.Scene], variant) -> None:
+    """Every XML scene as Mitsuba reads it, before any render: a file our reader takes
+    but Mitsuba refuses is bad input (`BadInputs` naming each), not an ERROR row."""
+    files = [s for s in scenes if Path(s.path).suffix.lower() == ".xml"]
+    if not files:
+        return
+    from reference.render import check_readable  # Mitsuba only where a file needs it
+
+    refused = []
+    for scene in files:
+        try:
+            check_readable(scene, variant)
+        except tracer.SceneError as err:
+            refused.append(err)
+    if refused:
+        raise BadInputs(refused)
+
+
 def _scene_paths(scenes: Sequence[str | Path], suite: str | Path | None) -> list[str | Path]:
     """The scenes to select from: those named, else --suite DIR, else the packaged suite."""
     if suite is None:
@@ -289,6 +307,8 @@ def run_conform(
             raise UsageError(f"--shard {shard[0]}/{shard[1]}: no scene of {total} falls in it")
     if refs is not None:
         _check_refs(refs, selected, refresh, variant)
+    else:
+        _check_mitsuba_reads(selected, variant)
     outputs = _claim_outputs(selected, report, json_path, junit, github)  # before any render
     folder = outputs.folder
     keep = report is not None

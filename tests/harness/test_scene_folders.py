@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 from harness.cli import main
@@ -55,3 +57,40 @@ def test_an_xml_scene_is_judged_on_the_shadows_it_shows(tmp_path):
     xml, toml = scenes["sphere-floor.xml"].info.features, scenes["sphere-floor.toml"].info.features
     assert "shadow" in xml and "shadow" not in toml
     assert xml[: len(toml)] == toml  # the importer's words first, as it named them
+
+
+def test_an_xml_scene_mitsuba_refuses_is_bad_input_before_any_render(tmp_path, capsys):
+    """Our reader takes what it maps (a gaussian filter's unknown property is not its
+    business); Mitsuba refuses the file. That is the user's file: exit 2, one line
+    naming it, nothing rendered or written (not an ERROR row and exit 3)."""
+    text = (XML / "sphere-floor.xml").read_text()
+    assert '<rfilter type="box"/>' in text
+    bad = tmp_path / "bad.xml"
+    bad.write_text(
+        text.replace(
+            '<rfilter type="box"/>',
+            '<rfilter type="gaussian"><float name="bogus" value="2"/></rfilter>',
+        )
+    )
+    report = tmp_path / "report"
+    assert main(["conform", str(bad), "--report", str(report)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith(f"tracer: error: {bad}: Mitsuba cannot read it: ")
+    assert 'unreferenced property in rfilter plugin of type "gaussian"' in err[-1]
+    assert not report.exists()
+
+
+def test_a_warning_is_one_line_on_the_command_line(tmp_path):
+    text = (XML / "sphere-floor.xml").read_text()
+    (tmp_path / "g.xml").write_text(text.replace('"box"', '"gaussian"'))
+    done = subprocess.run(
+        [sys.executable, "-m", "harness.cli", "validate", str(tmp_path / "g.xml")],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0
+    assert done.stderr.splitlines() == [
+        f"tracer: warning: {tmp_path / 'g.xml'}: line 24: rfilter 'gaussian': the model"
+        " box-filters each pixel; Mitsuba's filter weighs samples across neighbouring pixels"
+        " (a slightly blurred image)"
+    ]
