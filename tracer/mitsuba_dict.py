@@ -235,7 +235,19 @@ class _Mapper:
                 ),
             )
             depth = mp.integer(spec, at, "max_depth", 4)
+            self._whitted_settings(spec, at)
         self.out.tree.setdefault("render", {})["max_depth"] = depth
+
+    def _whitted_settings(self, spec: dict, at: mp.Where) -> None:
+        """The model's own settings that `whitted_ref` carries: falloff and background
+        (the validator then checks their values as it checks a TOML file's)."""
+        render = self.out.tree.setdefault("render", {})
+        render["falloff"] = mp.string(spec, at, "falloff", "inverse-square")
+        text = mp.string(spec, at, "background", "0,0,0")
+        try:
+            render["background"] = [float(v) for v in text.split(",")]
+        except ValueError:
+            raise at.fail(f"'background': expected 'r,g,b', got {text!r}") from None
 
     # ---- lights, materials, shapes ----------------------------------------
     def emitter(self, key: str, spec: dict) -> None:
