@@ -47,12 +47,14 @@ if(TRACER_SANITIZE)
   target_link_options(tracer_core PUBLIC -fsanitize=address,undefined)
 endif()
 
-# A plain C++ driver of the core for the sanitizers and valgrind (make sanitize).
-option(TRACER_BUILD_TESTS "Build the C++ smoke test of the core" OFF)
+# The core's C++ tests, one file per concept (tests/cpp/test_*.cpp), in one driver
+# run plain, under the sanitizers and under valgrind (make sanitize).
+option(TRACER_BUILD_TESTS "Build the C++ tests of the core" OFF)
 if(TRACER_BUILD_TESTS)
-  add_executable(core_smoke tests/cpp/core_smoke.cpp)
-  target_include_directories(core_smoke PRIVATE tracer/src)
-  target_link_libraries(core_smoke PRIVATE tracer_core)
+  file(GLOB tracer_cpp_tests CONFIGURE_DEPENDS tests/cpp/test_*.cpp)
+  add_executable(core_tests tests/cpp/check_main.cpp ${tracer_cpp_tests})
+  target_include_directories(core_tests PRIVATE tracer/src tests/cpp)
+  target_link_libraries(core_tests PRIVATE tracer_core)
 endif()
 
 nanobind_add_module(_core NB_STATIC tracer/src/bindings.cpp)

@@ -71,11 +71,11 @@ sanitize: setup
 	cmake -S . -B $(SAN) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRACER_SANITIZE=ON \
 	  -DTRACER_BUILD_TESTS=ON -DPython_EXECUTABLE=$$(command -v $(PYTHON)) >/dev/null
 	$(STEP) "sanitizer build" -- cmake --build $(SAN)
-	$(SAN)/core_smoke
+	$(SAN)/core_tests
 	cmake -S . -B build/valgrind -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRACER_BUILD_TESTS=ON \
 	  -DPython_EXECUTABLE=$$(command -v $(PYTHON)) >/dev/null
-	$(STEP) "valgrind build" -- cmake --build build/valgrind --target core_smoke
-	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite -q build/valgrind/core_smoke
+	$(STEP) "valgrind build" -- cmake --build build/valgrind --target core_tests
+	valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite -q build/valgrind/core_tests
 	rm -rf $(SAN)/pkg && mkdir -p $(SAN)/pkg/tracer
 	cp tracer/*.py $(SAN)/pkg/tracer/ && cp $(SAN)/_core*.so $(SAN)/pkg/tracer/
 	test -x $(SAN)/venv/bin/python || $(PYTHON) -m venv $(SAN)/venv
@@ -93,10 +93,10 @@ mutation: setup
 lint: setup
 	$(PYTHON) -m ruff check .
 	$(PYTHON) -m ruff format --check .
-	clang-format --dry-run --Werror tracer/src/*.h tracer/src/*.cpp
+	clang-format --dry-run --Werror tracer/src/*.h tracer/src/*.cpp tests/cpp/*.h tests/cpp/*.cpp
 	bash .ci/check-subjects
 
 format:
 	$(PYTHON) -m ruff format .
 	$(PYTHON) -m ruff check --fix .
-	clang-format -i tracer/src/*.h tracer/src/*.cpp
+	clang-format -i tracer/src/*.h tracer/src/*.cpp tests/cpp/*.h tests/cpp/*.cpp

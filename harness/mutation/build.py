@@ -89,7 +89,7 @@ class MutantBuild:
     def _compile(self) -> subprocess.CompletedProcess:
         env = dict(os.environ, CCACHE_DIR=str(self.root / "ccache"), CCACHE_NOHASHDIR="1")
         try:
-            target = ["--target", "core_smoke"] if self.sanitize else []
+            target = ["--target", "core_tests"] if self.sanitize else []
             return subprocess.run(
                 ["cmake", "--build", str(self.out), *target],
                 capture_output=True,
@@ -103,4 +103,4 @@ class MutantBuild:
     @property
     def smoke(self) -> Path:
         """The C++ test driver of this build."""
-        return self.out / "core_smoke"
+        return self.out / "core_tests"
