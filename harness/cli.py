@@ -173,6 +173,13 @@ def _add_conform(sub) -> None:
         help="run only part I of N of the selected scenes (disjoint, covering: a CI matrix)",
     )
     p.add_argument(
+        "--store",
+        metavar="DIR",
+        help="keep each scene's result and images in this results store as it finishes;"
+        " scenes already judged there under the same settings are not rendered again"
+        " (tracer report STORE... builds a report from stores, merging shards)",
+    )
+    p.add_argument(
         "--bench-history",
         metavar="DIR",
         help="plot the benches of this history folder over commits (tracer bench --history)",
@@ -288,6 +295,13 @@ def _add_approve(sub) -> None:
     p.add_argument("--allow-outside", action="store_true")
 
 
+def _add_report(sub) -> None:
+    p = _sub(sub, "report", help="build the HTML report of results stores (conform --store)")
+    p.add_argument("stores", nargs="+", help="results stores, such as the shards of one suite")
+    p.add_argument("-o", "--output", required=True, help="the report's folder")
+    p.add_argument("--failures-only", action="store_true", help="report only failing scenes")
+
+
 def _add_export(sub) -> None:
     p = _sub(sub, "export", help="write the scene as a Mitsuba XML file")
     p.add_argument("scene")
@@ -320,6 +334,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_bench(sub)
     _add_refs(sub)
     _add_approve(sub)
+    _add_report(sub)
     return parser
 
 
@@ -397,6 +412,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             parameters=parse_defines(args.define),
             refs=args.refs,
             shard=parse_shard(args.shard) if args.shard else None,
+            store=args.store,
         )
         return _suite_status(suite)
     if args.command == "refs":
@@ -437,6 +453,10 @@ def _dispatch(args: argparse.Namespace) -> int:
             history=None if args.no_history else history_dir(args.history),
         )
         return EXIT_OK
+    if args.command == "report":
+        from .commands.report import run_report
+
+        return _suite_status(run_report(args.stores, args.output, args.failures_only))
     if args.command == "export":
         from .commands.export import export
 

@@ -61,6 +61,17 @@ EPILOGS = {
         "0 measured (with --compare: no tracer timing significantly slower);"
         " 1 with --compare, a tracer timing significantly slower; 2 bad input",
     ),
+    "report": (
+        "Builds the HTML report and results.json from results stores alone"
+        " (tracer conform --store), merging the shards of one suite.",
+        [
+            "tracer conform --shard 1/2 --store shard1     # one CI job",
+            "tracer conform --shard 2/2 --store shard2     # another",
+            "tracer report shard1 shard2 -o reports/merged",
+        ],
+        "0 every stored scene passed; 1 a gate failed; 3 a stored scene could not be judged;"
+        " 2 not a store, a damaged entry, or bad usage",
+    ),
     "export": (
         "Writes the scene as a Mitsuba 3 XML file (docs/mitsuba-xml.md).",
         ["tracer export scenes/blend.toml -o blend.xml && mitsuba blend.xml"],

@@ -31,7 +31,8 @@ from ..junit import junit_xml
 from ..output_dir import OutputFolder, claim_folder
 from ..output_file import OutputFile, claim_file
 from ..reproduce import reproduce_command
-from ..results import conform_record, write_json
+from ..results import conform_record, environment, write_json
+from ..results_store import ResultsStore, scene_key
 from ..scene_files import load_scene_file
 from ..shards import select_shard
 from ..suite import suite_dir
@@ -194,6 +195,30 @@ def _check_refs(refs, scenes: Sequence[tracer.Scene], refresh: bool, variant) ->
         raise BadInputs([UsageError(p) for p in problems if p])
 
 
+@dataclass
+class StoredRun:
+    """A run's results store: which scenes it holds already, and each new result put there
+    (the parent then keeps only the stored copy, whose images stay on disk)."""
+
+    store: ResultsStore
+    keys: dict[str, str]  # scene path -> key
+
+    @classmethod
+    def open(cls, path, scenes: Sequence[tracer.Scene], faults, variant, refs) -> StoredRun:
+        store = ResultsStore.open(path)
+        return cls(store, {str(s.path): scene_key(s, faults, variant, refs) for s in scenes})
+
+    def has(self, scene: tracer.Scene) -> bool:
+        return self.store.has(self.keys[str(scene.path)])
+
+    def put(self, scene: tracer.Scene, result: SceneResult) -> SceneResult:
+        env = environment(result.mitsuba_version or None, result.reference_variant or None)
+        return self.store.put(self.keys[str(scene.path)], result, env)
+
+    def result(self, scene: tracer.Scene) -> SceneResult:
+        return self.store.get(self.keys[str(scene.path)])[0]
+
+
 def _check_mitsuba_reads(scenes: Sequence[tracer.Scene], variant) -> None:
     """Every XML scene as Mitsuba reads it, before any render: a file our reader takes
     but Mitsuba refuses is bad input (`BadInputs` naming each), not an ERROR row."""
@@ -260,6 +285,7 @@ def run_conform(
     parameters: dict[str, str] | None = None,
     refs: str | Path | None = None,
     shard: tuple[int, int] | None = None,
+    store: str | Path | None = None,
 ) -> SuiteResult:
     """Run the suite over `scenes` (default: the folder `suite`, else the packaged suite,
     `harness.suite`), print the table, write results (`json_path`, `junit`, `github`).
@@ -311,7 +337,8 @@ def run_conform(
         _check_mitsuba_reads(selected, variant)
     outputs = _claim_outputs(selected, report, json_path, junit, github)  # before any render
     folder = outputs.folder
-    keep = report is not None
+    stored = StoredRun.open(store, selected, faults, variant, refs) if store else None
+    keep = report is not None or stored is not None
     tasks = [
         (
             s.path,
@@ -325,23 +352,34 @@ def run_conform(
             refs,
         )  # fmt: skip
         for s in selected
+        if stored is None or not stored.has(s)
     ]
     start = time.perf_counter()
     results: list[SceneResult] = []
+    pending = [s for s in selected if stored is None or not stored.has(s)]
 
     def on_outcome(outcome: SceneResult | SceneFailure) -> None:
+        scene = pending[len(results)]
         if isinstance(outcome, SceneFailure):
             if debug and outcome.traceback:
                 print(outcome.traceback, file=sys.stderr, end="")
-            scene = selected[len(results)]
             outcome = error_result(scene, outcome.reason, faults, keep_images=keep)
+        if stored is not None:
+            outcome = stored.put(scene, outcome)
         results.append(outcome)
         print(_row(outcome), flush=True)
 
+    if len(pending) < len(selected):
+        print(f"store {quote(store)}: {len(selected) - len(pending)} scenes already judged there")
+        for s in selected:
+            if stored.has(s):
+                print(_row(stored.result(s)) + "  (stored)", flush=True)
     if jobs == 1:
         _run_serial(tasks, on_outcome)
     else:
         _run_parallel(tasks, jobs, on_outcome)
+    if stored is not None:  # the suite's order, stored results included
+        results = [stored.result(s) for s in selected]
     suite = SuiteResult(results, time.perf_counter() - start, tuple(faults))
     _print_summary(suite)
     record = _write_outputs(suite, outputs, json_path, junit, github)
