@@ -2,8 +2,8 @@
 
 Exit status: 0 success; 1 a gate failed; 2 bad input or usage; 3 an internal error
 (a bug of ours); 124 a render ran past its `--timeout`; 130 interrupted (SIGINT);
-128 + N ended by signal N (143 SIGTERM, 129 SIGHUP). A run over many scenes exits
-with the highest of 130 > 3 > 1 > 0.
+128 + N ended by signal N (143 SIGTERM, 129 SIGHUP; 141 when stdout's reader is
+gone, `| head`). A run over many scenes exits with the highest of 130 > 3 > 1 > 0.
 
 Only light modules are imported here: numpy, the core and Mitsuba are imported
 inside `main`'s handlers, so a Ctrl-C during their import ends as any other.
@@ -486,10 +486,27 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _dispatch(args)
         except (KeyboardInterrupt, Terminated) as stop:
             return _stopped(stop)
+        except BrokenPipeError:
+            return _reader_gone()
         except Exception as err:  # every other failure is a bug of ours (exit status 3)
             return _failed(err, command, debug)
         finally:
             _remove_empty_created_folders()
+
+
+# As a shell reports a program that SIGPIPE ended: 128 + 13.
+EXIT_BROKEN_PIPE = 141
+
+
+def _reader_gone() -> int:
+    """stdout's reader left (`tracer compare A B | head -3`): end quietly, as `cat` would.
+    stdout goes to /dev/null so that Python's own flush at exit does not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+    return EXIT_BROKEN_PIPE
 
 
 def _remove_empty_created_folders() -> None:

@@ -269,7 +269,7 @@ def _mitsuba_scene(scene: Scene, spp: int, seed: int, sampler: str) -> tuple[obj
     sampler kind; any other is the model converted (`reference.convert`)."""
     pixels = scene.camera.width * scene.camera.height
     if is_file_scene(scene):
-        mi_scene = file_scene(scene)
+        mi_scene = _read_file_scene(scene)
         return mi_scene, pass_spp(spp, pixels, sampler_kind(mi_scene))
     per_pass = pass_spp(spp, pixels, sampler)
     return load_scene_dict(scene_to_dict(scene, per_pass, seed, sampler)), per_pass
@@ -281,6 +281,17 @@ def _mitsuba_message(err: Exception) -> str:
     return re.sub(r"^\[[\w.]+:\d+\]\s*", "", text)
 
 
+def _read_file_scene(scene: Scene):
+    """`file_scene(scene)`; Mitsuba refusing the file is the user's input: `SceneError`."""
+    try:
+        return file_scene(scene)
+    except SceneError:
+        raise
+    except RuntimeError as err:
+        message = f"Mitsuba cannot read it: {_mitsuba_message(err)}"
+        raise SceneError(scene.path, "", message) from None
+
+
 def check_readable(scene: Scene, variant: str | None = None) -> None:
     """Raise `SceneError` naming the file when Mitsuba cannot read a scene that was
     read from an XML file (a property our reader does not use, say); nothing renders.
@@ -289,13 +300,7 @@ def check_readable(scene: Scene, variant: str | None = None) -> None:
         return
     choose_variant(variant)
     register()
-    try:
-        file_scene(scene)
-    except SceneError:
-        raise
-    except RuntimeError as err:
-        message = f"Mitsuba cannot read it: {_mitsuba_message(err)}"
-        raise SceneError(scene.path, "", message) from None
+    _read_file_scene(scene)
 
 
 def render_reference(

@@ -15,6 +15,7 @@ import hashlib
 import json
 import re
 import warnings
+from pathlib import Path
 from typing import Any
 
 _MARK = "tracer:model"
@@ -34,16 +35,18 @@ def with_model(body: bytes, tree: dict[str, Any]) -> bytes:
     return head + b"\n" + model_comment(tree, body) + rest
 
 
-def embedded_tree(data: bytes) -> dict[str, Any] | None:
-    """The tree embedded in exported XML `data`, or None (none, or the file was edited)."""
+def embedded_tree(data: bytes, path: str | Path = "") -> dict[str, Any] | None:
+    """The tree embedded in exported XML `data` (the file `path`), or None (none, or
+    the file was edited)."""
     match = _COMMENT.search(data)
     if match is None:
         return None
     body = data[: match.start()] + data[match.end() :]
     if hashlib.sha256(body).hexdigest() != match.group(1).decode():
+        where = f"{path}: " if str(path) else ""
         warnings.warn(
-            "the file was edited after tracer export wrote it: its Mitsuba body is read,"
-            " not the embedded model",
+            f"{where}the file was edited after tracer export wrote it: its Mitsuba body is"
+            " read, not the embedded model",
             stacklevel=3,
         )
         return None

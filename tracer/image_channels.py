@@ -62,15 +62,24 @@ def _has_colour(roles: dict[str, int]) -> bool:
     return all(c in roles for c in _COLOUR) or _GREY in roles
 
 
+def colour_layers(names: Sequence[str]) -> list[str]:
+    """The layers of these channel names that have R, G, B or Y ('' the top level)."""
+    return sorted(name for name, roles in _roles(names).items() if _has_colour(roles))
+
+
 def _pick_layer(layers: dict[str, dict[str, int]], layer: str | None) -> str:
+    # `layer` wins where the file has it. A file with no named layers at all is read as
+    # if none was named (a plain RGB reference beside a multi-layer render; the caller
+    # checks that some file had it); a file with other layers but not this one is refused.
     if layer is not None:
-        if layer not in layers or not _has_colour(layers[layer]):
-            have = [name for name, roles in layers.items() if name and _has_colour(roles)]
+        have = [name for name, roles in layers.items() if name and _has_colour(roles)]
+        if layer in have:
+            return layer
+        if have:
             raise ValueError(
                 f"no layer '{layer}' with R, G, B or Y channels"
-                f" (layers that have them: {', '.join(have) or 'none'})"
+                f" (layers that have them: {', '.join(sorted(have))})"
             )
-        return layer
     if "" in layers and _has_colour(layers[""]):
         return ""
     candidates = sorted(name for name, roles in layers.items() if _has_colour(roles))

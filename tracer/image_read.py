@@ -81,6 +81,7 @@ class DecodedImage:
     image: np.ndarray
     summary: str  # "320 x 240 OpenEXR R,G,B,A half, linear"
     notes: tuple[str, ...]  # each rule applied: alpha, grey, layer, ignored channels
+    layer: str = ""  # the OpenEXR layer the colour came from ("" the top level)
 
 
 def _check_size(path: Path, width: int, height: int, what: str = "") -> None:
@@ -323,7 +324,7 @@ def _decode(path: Path, fmt: _Format, layer: str | None) -> DecodedImage:
     )
     sample = str(spec.channelformat(choice.colour[0]))
     summary = f"{rgb.shape[1]} x {rgb.shape[0]} {fmt.name} {channels} {sample}"
-    return DecodedImage(np.ascontiguousarray(rgb), summary, tuple(notes))
+    return DecodedImage(np.ascontiguousarray(rgb), summary, tuple(notes), choice.layer)
 
 
 def _format_of(path: Path) -> _Format | None:

@@ -275,6 +275,8 @@ class _Mapper:
                 _DEFAULT_MATERIAL, self.bsdfs.material({"type": "diffuse"}, key)
             )
             return _DEFAULT_MATERIAL
+        if len(bsdfs) > 1:  # Mitsuba refuses it too ("a single BSDF child ... per shape")
+            raise self.at(shape, key).fail(f"a shape takes one BSDF, this one has {len(bsdfs)}")
         name, bsdf = bsdfs[0]
         target, _ = self.bsdfs.resolve(bsdf, f"{key}.{name}")
         material = str(target.get("id") or bsdf.get("id") or f"material{len(self.materials)}")

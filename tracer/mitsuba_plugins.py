@@ -152,31 +152,38 @@ def children(spec: dict, of: str) -> list[tuple[str, dict]]:
     ]
 
 
+def shown(value: Any) -> str:
+    """`value` as an error line quotes it: a nested plugin by its kind, not its dict."""
+    if is_plugin(value):
+        return f"a {category(value) or 'plugin'} of type '{value['type']}'"
+    return repr(value)
+
+
 def number(spec: dict, at: Where, key: str, default: float) -> float:
     value = spec.get(key, default)
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise at.fail(f"'{key}': expected a finite number, got {value!r}")
+        raise at.fail(f"'{key}': expected a finite number, got {shown(value)}")
     return float(value)
 
 
 def integer(spec: dict, at: Where, key: str, default: int) -> int:
     value = spec.get(key, default)
     if isinstance(value, bool) or not isinstance(value, int):
-        raise at.fail(f"'{key}': expected an integer, got {value!r}")
+        raise at.fail(f"'{key}': expected an integer, got {shown(value)}")
     return value
 
 
 def boolean(spec: dict, at: Where, key: str, default: bool) -> bool:
     value = spec.get(key, default)
     if not isinstance(value, bool):
-        raise at.fail(f"'{key}': expected true or false, got {value!r}")
+        raise at.fail(f"'{key}': expected true or false, got {shown(value)}")
     return value
 
 
 def string(spec: dict, at: Where, key: str, default: str) -> str:
     value = spec.get(key, default)
     if not isinstance(value, str):
-        raise at.fail(f"'{key}': expected a string, got {value!r}")
+        raise at.fail(f"'{key}': expected a string, got {shown(value)}")
     return value
 
 
@@ -185,7 +192,7 @@ def vec3(spec: dict, at: Where, key: str, default: tuple[float, float, float]) -
     try:
         out = [float(v) for v in np.asarray(value, dtype=float).reshape(3)]
     except (TypeError, ValueError):
-        raise at.fail(f"'{key}': expected 3 numbers, got {value!r}") from None
+        raise at.fail(f"'{key}': expected 3 numbers, got {shown(value)}") from None
     if not all(math.isfinite(v) for v in out):
         raise at.fail(f"'{key}': expected finite numbers, got {out}")
     return out
@@ -226,7 +233,7 @@ def matrix(spec: dict, at: Where, key: str) -> tuple[np.ndarray, Transform | Non
     try:
         m = np.array(raw, dtype=float).reshape(4, 4)
     except (TypeError, ValueError):
-        raise at.fail(f"'{key}': expected a transform (4x4), got {value!r}") from None
+        raise at.fail(f"'{key}': expected a transform (4x4), got {shown(value)}") from None
     if not np.all(np.isfinite(m)) or not np.allclose(m[3], [0, 0, 0, 1]):
         raise at.fail(f"'{key}': expected a finite affine transform (last row 0 0 0 1)")
     return m, found

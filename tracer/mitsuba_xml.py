@@ -252,15 +252,19 @@ def _child(node: XmlNode, read: _Read, index: int) -> tuple[str, Any]:
     return _attr(node, read, "name"), _property(node, read)
 
 
-def _read_file(path: Path, read: _Read) -> XmlNode:
+def _read_file(path: Path, read: _Read, include: XmlNode | None = None) -> XmlNode:
+    """Read and parse `path`; a file that cannot be read is named with the `include`
+    element that asked for it (its file and line), when it was included."""
     used = sum(len(data) for _, data in read.sources)
     try:
         data = read_bounded(path, limits.MAX_SCENE_BYTES - used)
-    except InputFileError as err:
-        shared = " (a scene and its includes share it)" if read.sources else ""
-        raise SceneError(path, "", f"{err}{shared}") from None
-    except OSError as err:
-        raise SceneError(path, "", f"cannot read: {err.strerror}") from None
+    except (InputFileError, OSError) as err:
+        why = f"cannot read: {err.strerror}" if not isinstance(err, InputFileError) else str(err)
+        if include is None:
+            raise SceneError(path, "", why) from None
+        if "limit" in why:  # the size limit counts the scene and every include together
+            why += " (a scene and its includes share it)"
+        raise _fail(include, f"'{include.attrs.get('filename', '')}' ({path}): {why}") from None
     read.sources.append((path, data))
     root = parse_xml(path, data, read.count)
     if root.tag != "scene":
@@ -286,7 +290,7 @@ def _include(node: XmlNode, read: _Read, depth: int) -> list[tuple[str, Any]]:
         )
     if len(read.sources) > limits.MAX_XML_INCLUDES:
         raise _fail(node, f"more than {limits.MAX_XML_INCLUDES} included files (the limit)")
-    return _scene_children(_read_file(path, read), read, depth + 1)
+    return _scene_children(_read_file(path, read, node), read, depth + 1)
 
 
 def _scene_children(root: XmlNode, read: _Read, depth: int) -> list[tuple[str, Any]]:
@@ -310,6 +314,18 @@ def _scene_children(root: XmlNode, read: _Read, depth: int) -> list[tuple[str, A
     return out
 
 
+def _used_twice(path: Path, key: str, first: Any, second: Any) -> SceneError:
+    """The error of a scene entry named twice, at the second one's line where known."""
+    where = [v.get(WHERE) if isinstance(v, dict) else None for v in (first, second)]
+    if not all(isinstance(w, Where) for w in where):
+        return SceneError(path, "", f"id or property '{key}' is used twice")
+    return SceneError(
+        where[1].file,
+        where[1].key,
+        f"id or property '{key}' is used twice (first at {where[0].key})",
+    )
+
+
 @dataclass(frozen=True)
 class MitsubaXml:
     """A read XML scene: Mitsuba's dictionary form, and every file read with its bytes."""
@@ -331,7 +347,7 @@ def read_mitsuba_xml(
     spec: dict[str, Any] = {"type": "scene"}
     for key, value in _scene_children(root, read, 0):
         if key in spec:
-            raise SceneError(path, "", f"id or property '{key}' is used twice")
+            raise _used_twice(path, key, spec[key], value)
         spec[key] = value
     unused = sorted(set(params or {}) - read.used)
     if unused:  # as Mitsuba's own parser: a value given for nothing is a mistake

@@ -63,15 +63,27 @@ def xml_source(path: Path, parameters: dict[str, str]) -> bytes:
     return _source(read_mitsuba_xml(path, True, parameters).sources, parameters)
 
 
+def _parameter(name: str, value: Any) -> str:
+    """A ``-D`` value as the file's text takes it: a string, or a number or bool written
+    as Mitsuba's ``load_file(path, name=value)`` writes it."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int | float | str):
+        return str(value)
+    raise TypeError(
+        f"parameter '{name}': expected a string or a number, got {type(value).__name__}"
+    )
+
+
 def load_xml_scene(
     path: Path, allow_outside: bool = False, parameters: dict[str, str] | None = None
 ) -> Scene:
     """Read and validate the Mitsuba 3 XML scene at `path`; `parameters` give ``$name``
     values, as Mitsuba's ``-D name=value`` (they win over the file's ``<default>``)."""
-    parameters = dict(parameters or {})
+    parameters = {str(k): _parameter(k, v) for k, v in (parameters or {}).items()}
     read = read_mitsuba_xml(path, allow_outside, parameters)
     source = _source(read.sources, parameters)
-    tree = embedded_tree(read.sources[0][1])
+    tree = embedded_tree(read.sources[0][1], path)
     if tree is not None:
         scene = scene_from_tree(path, source, tree, allow_outside)
     else:

@@ -164,6 +164,11 @@ def compare(
     in_force = _gates(list(gates), gates_file, defaults)
     _check_sizes(a, b)  # from the headers: a mismatch is refused before decoding either
     decoded = (_read(a, layer), _read(b, layer))
+    if layer is not None and layer not in (decoded[0].layer, decoded[1].layer):
+        raise UsageError(
+            f"--layer {layer}: neither {quote(a)} nor {quote(b)} has a layer '{layer}'"
+            " with R, G, B or Y channels"
+        )
     diff_folder, json_out = _claim_outputs([Path(a), Path(b)], diff, json_path)
     (image_a, bad_a), (image_b, bad_b) = (_nonfinite(d.image) for d in decoded)
     maps = compare_maps(image_a, image_b, exposure, flip_hdr, ppd)

@@ -56,6 +56,10 @@ def render_scene(
     scene = tracer.load_scene(scene_path, allow_outside=allow_outside, parameters=parameters)
     if numerics not in tracer.NUMERICS:
         raise UsageError(f"--numerics: expected one of {', '.join(tracer.NUMERICS)}")
+    if renderer == "mitsuba":
+        from reference.render import check_readable
+
+        check_readable(scene, variant)  # a file Mitsuba refuses: exit 2, nothing claimed
     target = claim_file(out, "-o", WRITER, scene_inputs(scene))  # before the render
     cam = scene.camera
     print(f"rendering {quote(scene_path)} ({cam.width}x{cam.height}, {renderer})", flush=True)

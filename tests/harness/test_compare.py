@@ -41,6 +41,25 @@ def test_an_rgba_exr_compares_with_its_rgb_twin(tmp_path, capsys):
     assert "SSIM          1.000000" in out and out.rstrip().endswith("PASS")
 
 
+def test_layer_names_a_multi_layer_render_beside_a_plain_reference(tmp_path, capsys):
+    planes = {f"beauty.{c}": SMOOTH[..., i] for i, c in enumerate("RGB")}
+    planes |= {f"albedo.{c}": 0.5 * SMOOTH[..., i] for i, c in enumerate("RGB")}
+    layered = write_exr(tmp_path / "layers.exr", planes)
+    plain = write_exr(tmp_path / "ref.exr", {c: SMOOTH[..., i] for i, c in enumerate("RGB")})
+    assert main(["compare", str(layered), str(plain)]) == 2  # which layer? it must be said
+    assert "choose one with --layer" in one_error_line(capsys)
+    assert main(["compare", str(layered), str(plain), "--layer", "beauty"]) == 0
+    out = capsys.readouterr().out
+    assert "layer 'beauty'" in out.splitlines()[0] and "layer '" not in out.splitlines()[1]
+    assert main(["compare", str(layered), str(plain), "--layer", "beuaty"]) == 2
+    assert (
+        "no layer 'beuaty' with R, G, B or Y channels (layers that have them: albedo, beauty)"
+        in (one_error_line(capsys))
+    )
+    assert main(["compare", str(plain), str(plain), "--layer", "beauty"]) == 2
+    assert "--layer beauty: neither" in one_error_line(capsys)
+
+
 def test_a_16_bit_grey_png_compares_at_16_bits(tmp_path, capsys):
     # Before: clipped to 8 bits, this read as white (Delta E mean 47, exit 1).
     png = tmp_path / "g16.png"

@@ -94,3 +94,34 @@ def test_a_warning_is_one_line_on_the_command_line(tmp_path):
         " box-filters each pixel; Mitsuba's filter weighs samples across neighbouring pixels"
         " (a slightly blurred image)"
     ]
+
+
+def test_render_with_mitsuba_refuses_a_file_mitsuba_cannot_read(tmp_path, capsys):
+    text = (XML / "sphere-floor.xml").read_text()
+    bad = tmp_path / "bad.xml"
+    bad.write_text(
+        text.replace(
+            '<rfilter type="box"/>',
+            '<rfilter type="gaussian"><float name="bogus" value="2"/></rfilter>',
+        )
+    )
+    out = tmp_path / "out.exr"
+    assert main(["render", str(bad), "-o", str(out), "--renderer", "mitsuba"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith(f"tracer: error: {bad}: Mitsuba cannot read it: ")
+    assert not out.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["bad.xml"]
+
+
+def test_a_reader_that_leaves_early_ends_the_command_quietly(tmp_path):
+    import numpy as np
+
+    for name in ("a.npy", "b.npy"):
+        np.save(tmp_path / name, np.random.default_rng(len(name)).random((24, 32, 3), np.float32))
+    command = [sys.executable, "-m", "harness.cli", "compare", "a.npy", "b.npy"]
+    with subprocess.Popen(
+        command, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE
+    ) as p:
+        p.stdout.close()  # as `| true` does: nobody reads what compare prints
+        err = p.stderr.read().decode()
+    assert p.returncode == 141, err
+    assert err == ""
