@@ -12,7 +12,7 @@ from .errors import OutputError, SceneError
 from .faults import FAULTS
 from .image_io import write_image
 from .image_read import read_image
-from .intersect import Hits, bounce_query, intersect, shadow_query
+from .intersect import Hits, RayQueries, bounce_query, intersect, shadow_query
 from .loader import FEATURES, load_dict, load_scene, parse_scene
 from .numerics import NUMERICS
 from .plan import Plan, explain, make_plan
@@ -34,6 +34,7 @@ __all__ = [
     "RenderResult",
     "Scene",
     "SceneError",
+    "RayQueries",
     "bounce_query",
     "explain",
     "intersect",
