@@ -20,7 +20,8 @@ add_library(tracer_core STATIC
   tracer/src/integrator.cpp
   tracer/src/queries.cpp
   tracer/src/render.cpp
-  tracer/src/shape.cpp)
+  tracer/src/shape.cpp
+  tracer/src/trace_path.cpp)
 # Hidden symbols: the core is linked into one module, so its calls need no PLT and
 # the compiler may inline them (default visibility makes every function interposable).
 set_target_properties(tracer_core PROPERTIES POSITION_INDEPENDENT_CODE ON

@@ -27,6 +27,10 @@ _AXES = {"x": 0, "y": 1, "z": 2}
 # How the core picks a primitive's intersection test: by kind in flat arrays (the
 # renderer), or through virtual calls on Shape objects (only to measure the cost).
 DISPATCHES = ("kind", "virtual")
+# How the core traces camera rays: the integrator's lanes (the renderer), or each
+# ray alone through trace_path, the model's statement (trace_path.h), with no
+# grids and no specialisation: the specification the lanes must match byte for byte.
+INTEGRATORS = ("lanes", "path")
 
 
 def _rows(rows: list[list[float]], cols: int) -> np.ndarray:
@@ -46,6 +50,7 @@ def build_core_scene(
     adaptive: bool = False,
     specialise: bool | Collection[str] = True,
     dispatch: str = "kind",
+    integrator: str = "lanes",
 ) -> _core.Scene:
     """The core's copy of `scene`, rendered at `spp` (default: the scene's) with `seed`.
 
@@ -54,12 +59,19 @@ def build_core_scene(
     the full spp only where a pilot at pixel corners and centres finds an edge (render.h);
     `specialise` lets `tracer.plan` drop work the scene cannot need; `dispatch`
     "virtual" intersects through virtual calls instead of by kind (shape.h), to
-    measure the difference.
+    measure the difference; `integrator` "path" traces each camera ray alone through
+    the model's statement (`INTEGRATORS`), with every specialisation off.
     """
     if dispatch not in DISPATCHES:
         raise ValueError(f"dispatch must be one of {', '.join(DISPATCHES)}, got {dispatch!r}")
     if dispatch == "virtual" and (numerics != "robust" or tuple(faults)):
         raise ValueError("dispatch 'virtual' supports the robust numerics without faults only")
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
+    if integrator == "path" and (adaptive or tuple(faults)):
+        raise ValueError("integrator 'path' renders without adaptive sampling and faults only")
+    if integrator == "path":
+        specialise = False
     tutorial, offset = numerics_flags(numerics)
     mat_index = {name: i for i, name in enumerate(scene.materials)}
     prims: dict[type, list] = {k: [] for k in (Sphere, Plane, InfiniteCylinder, FiniteCylinder)}
@@ -100,7 +112,7 @@ def build_core_scene(
     lights = [[*li.position, *(li.intensity * c for c in li.color)] for li in scene.lights]
     cam = scene.camera
     settings = scene.render
-    plan = make_plan(scene, specialise)
+    plan = make_plan(scene, specialise, numerics)
     return _core.make_scene(
         _rows(prims[Sphere], 4),
         _info(info[Sphere], 2),
@@ -133,9 +145,10 @@ def build_core_scene(
                     dispatch == "virtual",
                     plan.mesh_behind_facets,
                     plan.direction_grids,
+                    integrator == "path",
                 ]
             ],
-            12,
+            13,
         ),
         core_faults(faults),
     )

@@ -58,15 +58,21 @@ class Plan:
 SPECIALISATIONS = ("no-shadow-rays", "mesh-behind-facets", "direction-grids")
 
 
-def make_plan(scene: Scene, specialise: bool | Collection[str] = True) -> Plan:
-    """The plan for `scene`. `specialise` is True (every specialisation the scene
-    allows), False (none) or the names of those allowed (`SPECIALISATIONS`): the
-    bench turns them off to measure them."""
+def make_plan(
+    scene: Scene, specialise: bool | Collection[str] = True, numerics: str = "robust"
+) -> Plan:
+    """The plan for `scene` under `numerics`. `specialise` is True (every
+    specialisation the scene allows), False (none) or the names of those allowed
+    (`SPECIALISATIONS`): the bench turns them off to measure them."""
     allowed = _allowed(specialise)
     objects = scene.objects
     lone = objects[0] if len(objects) == 1 else None
     if "no-shadow-rays" not in allowed:
         shadow, why = True, "specialisation off"
+    elif numerics != "robust":
+        # A textbook mode's own offsets and tests let a surface shadow itself
+        # (acne): what that mode is there to show, so its shadow rays are traced.
+        shadow, why = True, f"{numerics} numerics: a surface may shadow itself"
     elif lone is not None and isinstance(lone, _SELF_UNSHADOWED):
         if scene.material_of(lone).two_sided:
             shadow, why = True, "the only object is two-sided: its back can shadow its front"

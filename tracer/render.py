@@ -93,6 +93,7 @@ def render(
     specialise: bool | Collection[str] = True,
     dispatch: str = "kind",
     timeout: float | None = None,
+    integrator: str = "lanes",
 ) -> RenderResult:
     """Render `scene` with the tracer.
 
@@ -113,6 +114,9 @@ def render(
         one object per primitive, the same image, only to measure what it costs.
     timeout : wall-clock budget in seconds; past it the render is cancelled (within
         one pixel, as for an interruption) and `RenderTimeout` is raised.
+    integrator : "lanes" (default), or "path": each camera ray alone through the
+        model's statement (tracer/src/trace_path.cpp), no grids, no specialisation;
+        the same bytes, slower, to check the renderer against its specification.
 
     A KeyboardInterrupt (or any exception raised in the waiting thread, such as a
     signal handler's) stops the workers within one pixel and is re-raised.
@@ -136,6 +140,7 @@ def render(
         adaptive=adaptive,
         specialise=specialise,
         dispatch=dispatch,
+        integrator=integrator,
     )
     job = _core.RenderJob(core, threads or 0)
     start = time.perf_counter()

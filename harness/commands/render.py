@@ -64,7 +64,9 @@ def render_scene(
     cam = scene.camera
     print(f"rendering {quote(scene_path)} ({cam.width}x{cam.height}, {renderer})", flush=True)
     if explain and renderer == "tracer":
-        for line in tracer.explain(tracer.make_plan(scene), adaptive, numerics, threads):
+        for line in tracer.explain(
+            tracer.make_plan(scene, numerics=numerics), adaptive, numerics, threads
+        ):
             print(f"  {line}")
     if renderer == "tracer":
         try:

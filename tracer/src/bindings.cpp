@@ -93,7 +93,7 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
     require_columns(camera, 12, "camera");
     s.camera = Camera::look_at(vec_at(camera, 0, 0), vec_at(camera, 0, 3), vec_at(camera, 0, 6),
                                camera(0, 9), int(camera(0, 10)), int(camera(0, 11)));
-    require_columns(settings, 12, "settings");
+    require_columns(settings, 13, "settings");
     s.settings.spp = int(settings(0, 0));
     s.settings.max_depth = int(settings(0, 1));
     s.settings.background = vec_at(settings, 0, 2);
@@ -104,6 +104,7 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
     s.settings.virtual_dispatch = settings(0, 9) != 0.0;
     s.settings.triangles_behind_facets = settings(0, 10) != 0.0;
     s.settings.direction_grids = settings(0, 11) != 0.0;
+    s.settings.specification = settings(0, 12) != 0.0;
     s.faults = faults;
     s.faults.light_scale = 1.0;  // already applied to the lights above
     s.build_direction_grids();

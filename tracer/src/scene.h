@@ -65,6 +65,9 @@ struct Settings {
     // Camera and shadow rays test only the primitives a grid lists in their
     // direction (direction_grid.h); plan.py says when.
     bool direction_grids = false;
+    // Trace each camera ray alone through trace_path, the model's statement
+    // (trace_path.h), instead of the integrator's lanes: to check their bytes.
+    bool specification = false;
 };
 
 // Which primitive a hit is on: its kind, its index within that kind's array and,
