@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import tracer
+from tracer.scene import Mesh, Triangle
 
 from .conform import (
     Estimate,
@@ -34,7 +35,7 @@ from .conform import (
     tracer_estimate,
 )
 from .noise_gate import halves_replica
-from .oracle import in_scope, render_oracle
+from .oracle import in_scope, render_oracle, triangle_count
 
 # The oracle's spp in each of its two renders, tried in turn while both sides
 # pass against it (undecided): its own noise is what hides a small divergence.
@@ -43,6 +44,12 @@ from .oracle import in_scope, render_oracle
 # left a contact shadow undecided (+0.89%), which 256 decided (z 11.5); the
 # tracer's bias against the oracle stayed under z 1.1 at both.
 ORACLE_SPPS = (64, 256)
+# A step past the first of ORACLE_SPPS is taken only while the oracle's work,
+# pixels x spp x primitives x max_depth (both renders), stays under this: about
+# five minutes of numpy on this project's 2-core machine, loaded. scene-0257 of
+# that run (80 x 120 pixels, 2,048 triangles, depth 3) is 3e10 at 256 spp, which
+# it needed (332 s); a depth-8 scene of 2,254 triangles at 90 x 120 is 1e11.
+ORACLE_WORK_MAX = 4e10
 # The seeds of the oracle's two renders.
 ORACLE_SEEDS = (0, 1)
 # The name a whole-image failure goes by among the failed features.
@@ -109,11 +116,21 @@ def arbitrate(
     one decides. The tracer and the reference are the estimates the verdict judged
     (the reference from the cache).
     """
-    for oracle_spp in oracle_spps:
+    for step, oracle_spp in enumerate(oracle_spps):
+        if step > 0 and oracle_work(scene, oracle_spp) > ORACLE_WORK_MAX:
+            break  # left undecided: a failure the oracle could not afford to settle
         out = _arbitrate_at(scene, failed, oracle_spp)
         if verdict(out) != "undecided":
             break
     return out
+
+
+def oracle_work(scene: tracer.Scene, spp: int) -> float:
+    """The oracle's cost of one arbitration at `spp`, in ray-primitive tests (roughly)."""
+    pixels = scene.camera.width * scene.camera.height
+    analytic = sum(not isinstance(o, Mesh | Triangle) for o in scene.objects)
+    primitives = triangle_count(scene) + analytic
+    return 2.0 * pixels * spp * primitives * scene.render.max_depth
 
 
 def _arbitrate_at(

@@ -101,3 +101,21 @@ def test_a_scene_sides_with_the_tracer_only_when_every_spp_does():
     assert verdict([tracer_side, undecided]) == "mixed: tracer, undecided"
     assert Arbitration(16, ("x",), (), (), in_scope=False).sides_with == "out of scope"
     assert Arbitration(16, ("x",), ("x: bias",), ("x: bias",)).sides_with == "neither"
+
+
+def test_a_costly_scene_is_not_escalated_past_the_oracles_budget(scene, monkeypatch):
+    monkeypatch.setattr(arbiter, "reference_estimate", _tracer_as_reference(()))
+    asked = []
+    real = arbiter.render_oracle
+
+    def counted(scene, spp, seed):
+        asked.append(spp)
+        return real(scene, spp=spp, seed=seed)
+
+    monkeypatch.setattr(arbiter, "render_oracle", counted)
+    [a] = arbitrate(scene, {16: ["sphere"]}, oracle_spps=(4, 16))
+    assert a.sides_with == "undecided" and asked == [4, 4, 16, 16]  # undecided: one step up
+    asked.clear()
+    monkeypatch.setattr(arbiter, "ORACLE_WORK_MAX", arbiter.oracle_work(scene, 16) - 1)
+    [a] = arbitrate(scene, {16: ["sphere"]}, oracle_spps=(4, 16))
+    assert a.sides_with == "undecided" and asked == [4, 4]  # the step past the budget: none
