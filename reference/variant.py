@@ -131,12 +131,21 @@ def choose_variant(requested: str | None = None) -> str:
     if requested is not None:
         if requested != mi.variant():
             _set_requested(requested)
+        _quiet()
         return requested
     if _chosen is None:
         _chosen = _choose_default()
     if mi.variant() != _chosen:
         mi.set_variant(_chosen)
+    _quiet()
     return _chosen
+
+
+def _quiet() -> None:
+    """Mitsuba's own log down to errors: its warnings (a stand-in's float32 transform
+    "shouldn't contain any shearing") came out coloured, between our lines, as a
+    second voice; what it refuses still raises, and reaches the user as one line."""
+    mi.set_log_level(mi.LogLevel.Error)
 
 
 def variant_and_version() -> tuple[str, str]:
