@@ -302,6 +302,19 @@ def _add_report(sub) -> None:
     p.add_argument("--failures-only", action="store_true", help="report only failing scenes")
 
 
+def _add_sweep(sub) -> None:
+    p = _sub(sub, "sweep", help="judge a generated population of scenes (conform --store)")
+    p.add_argument("--generate", type=int, required=True, metavar="N", help="scenes to draw")
+    p.add_argument("--seed", type=int, help="the population's seed (default: drawn, printed)")
+    p.add_argument("--profile", default="small", help="small (default) or bench")
+    p.add_argument("--out", required=True, metavar="DIR", help="writes DIR/scenes and DIR/store")
+    p.add_argument("-j", "--jobs", type=int, default=1, help="scenes rendered at once")
+    p.add_argument("--report", help="write the HTML report and results.json into this folder")
+    p.add_argument("--json", help="write the results JSON to this file")
+    p.add_argument("--junit", metavar="FILE", help="write JUnit XML")
+    p.add_argument("--refs", metavar="DIR", help="read the references from this store")
+
+
 def _add_export(sub) -> None:
     p = _sub(sub, "export", help="write the scene as a Mitsuba XML file")
     p.add_argument("scene")
@@ -335,6 +348,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_refs(sub)
     _add_approve(sub)
     _add_report(sub)
+    _add_sweep(sub)
     return parser
 
 
@@ -453,6 +467,21 @@ def _dispatch(args: argparse.Namespace) -> int:
             history=None if args.no_history else history_dir(args.history),
         )
         return EXIT_OK
+    if args.command == "sweep":
+        from .commands.sweep import run_sweep
+
+        suite = run_sweep(
+            args.generate,
+            args.out,
+            args.seed,
+            args.profile,
+            args.jobs,
+            args.report,
+            args.json,
+            args.junit,
+            args.refs,
+        )
+        return _suite_status(suite)
     if args.command == "report":
         from .commands.report import run_report
 

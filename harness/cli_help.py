@@ -61,6 +61,17 @@ EPILOGS = {
         "0 measured (with --compare: no tracer timing significantly slower);"
         " 1 with --compare, a tracer timing significantly slower; 2 bad input",
     ),
+    "sweep": (
+        "Draws a population of scenes (python -m harness.scenegen), writes it into"
+        " OUT/scenes and judges each scene as tracer conform --store OUT/store does:"
+        " a sweep that stopped resumes, tracer report OUT/store rebuilds its report.",
+        [
+            "tracer sweep --generate 300 --out sweep/           # seed drawn and printed",
+            "tracer sweep --generate 300 --seed 7 --out sweep/ -j 2 --report sweep/report",
+        ],
+        "as conform's: 0 every scene passed; 1 a gate failed; 3 a scene could not be judged;"
+        " 2 bad usage or a folder that is not ours",
+    ),
     "report": (
         "Builds the HTML report and results.json from results stores alone"
         " (tracer conform --store), merging the shards of one suite.",
