@@ -8,9 +8,10 @@ import pytest
 
 import tracer
 from harness.digests.digest import pixels_differing
-from harness.digests.grid import REDUCED_SIDE, reduced, suite_scenes
+from harness.digests.grid import REDUCED_SIDE, REPO, reduced, suite_scenes
 
 SUITE = suite_scenes()
+SCENES = REPO / "scenes"
 
 
 @pytest.mark.parametrize("path", SUITE, ids=lambda p: p.name)
@@ -28,14 +29,14 @@ def test_the_integrator_gives_the_bytes_of_the_models_statement(path):
 def test_the_statement_traces_every_shadow_ray_the_lanes_may_skip(name):
     # A lone convex object cannot shadow itself (no shadow rays: tracer.plan), and
     # past the first hit a surface showing no direct light hides its shadows.
-    scene = reduced(tracer.load_scene(f"scenes/{name}.toml"), REDUCED_SIDE)
+    scene = reduced(tracer.load_scene(SCENES / f"{name}.toml"), REDUCED_SIDE)
     lanes = tracer.render(scene, spp=1)
     spec = tracer.render(scene, spp=1, integrator="path")
     assert spec.rays > lanes.rays
 
 
 def test_the_statement_refuses_what_it_does_not_state():
-    scene = tracer.load_scene("scenes/sphere-one-light.toml")
+    scene = tracer.load_scene(SCENES / "sphere-one-light.toml")
     with pytest.raises(ValueError, match="integrator 'path' renders without adaptive"):
         tracer.render(scene, spp=1, integrator="path", adaptive=True)
     with pytest.raises(ValueError, match="integrator must be one of lanes, path"):
