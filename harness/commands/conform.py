@@ -364,7 +364,7 @@ def run_conform(
             if debug and outcome.traceback:
                 print(outcome.traceback, file=sys.stderr, end="")
             outcome = error_result(scene, outcome.reason, faults, keep_images=keep)
-        if stored is not None:
+        if stored is not None and outcome.error is None:  # an error is judged again next run
             outcome = stored.put(scene, outcome)
         results.append(outcome)
         print(_row(outcome), flush=True)
@@ -379,7 +379,8 @@ def run_conform(
     else:
         _run_parallel(tasks, jobs, on_outcome)
     if stored is not None:  # the suite's order, stored results included
-        results = [stored.result(s) for s in selected]
+        fresh = {str(scene.path): r for scene, r in zip(pending, results, strict=True)}
+        results = [fresh.get(str(s.path)) or stored.result(s) for s in selected]
     suite = SuiteResult(results, time.perf_counter() - start, tuple(faults))
     _print_summary(suite)
     record = _write_outputs(suite, outputs, json_path, junit, github)

@@ -117,3 +117,17 @@ def test_bad_stores_are_refused_in_one_line(suite, tmp_path, capsys):
     assert main(["report", str(store), "-o", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and f"{entry}: not a stored scene result" in err[0]
+
+
+def test_a_scene_that_could_not_be_judged_is_not_stored(suite, tmp_path, capsys, monkeypatch):
+    def broken(scene, **kw):
+        raise RuntimeError("a bug of ours")
+
+    monkeypatch.setattr(conform_command, "conform_scene", broken)
+    store = tmp_path / "store"
+    assert main(["conform", str(suite / "blend.toml"), "--store", str(store)]) == 3
+    assert not list((store / "scenes").glob("*.json"))  # the next run judges it again
+    monkeypatch.undo()
+    capsys.readouterr()
+    assert main(["conform", str(suite / "blend.toml"), "--store", str(store)]) == 0
+    assert "already judged" not in capsys.readouterr().out
