@@ -134,6 +134,21 @@ def test_defaults_of_mitsuba_apply(tmp_path):
     assert scene.objects[0].radius == 1.0
 
 
+def test_an_edited_whitted_ref_integrator_keeps_its_falloff_and_background(tmp_path):
+    integrator = """<integrator type="whitted_ref"><integer name="max_depth" value="3"/>
+      <string name="falloff" value="none"/><string name="background" value="0.1,0.2,0.3"/>
+      <string name="aovs" value=""/></integrator>
+    """
+    render = tracer.load_scene(write(tmp_path, integrator + SPHERE)).render
+    assert (render.max_depth, render.falloff, render.background) == (3, "none", (0.1, 0.2, 0.3))
+    odd = integrator.replace("0.1,0.2,0.3", "dark")
+    with pytest.raises(tracer.SceneError, match="'background': expected 'r,g,b', got 'dark'"):
+        tracer.load_scene(write(tmp_path, odd + SPHERE, "odd.xml"))
+    wrong = integrator.replace('value="none"', 'value="linear"')
+    with pytest.raises(tracer.SceneError, match="falloff"):
+        tracer.load_scene(write(tmp_path, wrong + SPHERE, "wrong.xml"))
+
+
 def test_other_filters_and_odd_sample_counts_warn(tmp_path):
     head = HEAD.replace('<rfilter type="box"/>', '<rfilter type="gaussian"/>').replace(
         "</film>", '</film><sampler type="stratified"><integer name="sample_count" value="10"/>'
@@ -268,7 +283,7 @@ def test_special_files_are_refused(tmp_path, kind):
 
 def test_an_include_must_be_a_regular_file(tmp_path):
     special_file("fifo", tmp_path / "part.xml")
-    with guard(), pytest.raises(tracer.SceneError, match="part.xml: is a FIFO"):
+    with guard(), pytest.raises(tracer.SceneError, match="part.xml.*: is a FIFO"):
         tracer.load_scene(write(tmp_path, '<include filename="part.xml"/>' + SPHERE))
 
 
