@@ -76,9 +76,7 @@ class Arbitration:
         return "neither" if self.reference_failures else "reference"
 
 
-def oracle_estimate(
-    scene: tracer.Scene, renders: tuple[np.ndarray, np.ndarray], sides: Sequence[Estimate]
-) -> Estimate:
+def oracle_estimate(renders: tuple[np.ndarray, np.ndarray], sides: Sequence[Estimate]) -> Estimate:
     """The oracle's two renders as an estimate (their mean and replica), with the
     union of the sides' masks."""
     a, b = renders
@@ -114,12 +112,21 @@ def arbitrate(
     """For each spp of `failed` (spp -> its failed features, `IMAGE` for the whole
     image), the arbitration, with the oracle at each of `oracle_spps` in turn until
     one decides. The tracer and the reference are the estimates the verdict judged
-    (the reference from the cache).
+    (the reference from the cache), made once for every step.
     """
+    if not in_scope(scene):
+        return [Arbitration(spp, tuple(f), (), (), in_scope=False) for spp, f in failed.items()]
+    sides = {
+        spp: (
+            tracer_estimate(scene, spp)[0],
+            reference_estimate(scene, reference_halves(scene, spp))[0],
+        )
+        for spp in failed
+    }
     for step, oracle_spp in enumerate(oracle_spps):
         if step > 0 and oracle_work(scene, oracle_spp) > ORACLE_WORK_MAX:
             break  # left undecided: a failure the oracle could not afford to settle
-        out = _arbitrate_at(scene, failed, oracle_spp)
+        out = _arbitrate_at(scene, failed, sides, oracle_spp)
         if verdict(out) != "undecided":
             break
     return out
@@ -134,18 +141,17 @@ def oracle_work(scene: tracer.Scene, spp: int) -> float:
 
 
 def _arbitrate_at(
-    scene: tracer.Scene, failed: dict[int, Sequence[str]], oracle_spp: int
+    scene: tracer.Scene, failed: dict[int, Sequence[str]], sides: dict, oracle_spp: int
 ) -> list[Arbitration]:
-    if not in_scope(scene):
-        return [Arbitration(spp, tuple(f), (), (), in_scope=False) for spp, f in failed.items()]
+    """The arbitrations with the oracle at `oracle_spp`; `sides` holds, per spp, the
+    tracer's and the reference's estimates."""
     renders = tuple(
         render_oracle(scene, spp=oracle_spp, seed=s).astype(np.float32) for s in ORACLE_SEEDS
     )
     out = []
     for spp, features in failed.items():
-        mine, _ = tracer_estimate(scene, spp)
-        theirs, _ = reference_estimate(scene, reference_halves(scene, spp))
-        oracle = oracle_estimate(scene, renders, (mine, theirs))
+        mine, theirs = sides[spp]
+        oracle = oracle_estimate(renders, (mine, theirs))
         out.append(
             Arbitration(
                 spp,
