@@ -19,6 +19,7 @@ from stores alone, merging the shards of one suite (`--shard I/N`).
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import io
 import json
@@ -132,7 +133,7 @@ class ResultsStore:
             {f"scenes/{key}.npz": _npz_bytes(result.images), f"scenes/{key}.json": data},
             STORE_WRITER,
         )
-        return self.get(key)[0]
+        return dataclasses.replace(result, images=StoredImages(self._entry(key, ".npz")))
 
     def get(self, key: str) -> tuple[SceneResult, dict[str, Any]]:
         """The stored result under `key` (images read when used) and its run's environment."""

@@ -208,15 +208,14 @@ class StoredRun:
         store = ResultsStore.open(path)
         return cls(store, {str(s.path): scene_key(s, faults, variant, refs) for s in scenes})
 
-    def has(self, scene: tracer.Scene) -> bool:
-        return self.store.has(self.keys[str(scene.path)])
+    def earlier(self) -> dict[str, SceneResult]:
+        """Scene path -> its result, for the scenes the store holds under their key."""
+        keys = self.keys.items()
+        return {path: self.store.get(key)[0] for path, key in keys if self.store.has(key)}
 
     def put(self, scene: tracer.Scene, result: SceneResult) -> SceneResult:
         env = environment(result.mitsuba_version or None, result.reference_variant or None)
         return self.store.put(self.keys[str(scene.path)], result, env)
-
-    def result(self, scene: tracer.Scene) -> SceneResult:
-        return self.store.get(self.keys[str(scene.path)])[0]
 
 
 def _check_mitsuba_reads(scenes: Sequence[tracer.Scene], variant) -> None:
@@ -339,6 +338,8 @@ def run_conform(
     folder = outputs.folder
     stored = StoredRun.open(store, selected, faults, variant, refs) if store else None
     keep = report is not None or stored is not None
+    earlier = stored.earlier() if stored is not None else {}
+    pending = [s for s in selected if str(s.path) not in earlier]
     tasks = [
         (
             s.path,
@@ -351,12 +352,10 @@ def run_conform(
             dict(s.parameters),
             refs,
         )  # fmt: skip
-        for s in selected
-        if stored is None or not stored.has(s)
+        for s in pending
     ]
     start = time.perf_counter()
     results: list[SceneResult] = []
-    pending = [s for s in selected if stored is None or not stored.has(s)]
 
     def on_outcome(outcome: SceneResult | SceneFailure) -> None:
         scene = pending[len(results)]
@@ -369,18 +368,18 @@ def run_conform(
         results.append(outcome)
         print(_row(outcome), flush=True)
 
-    if len(pending) < len(selected):
-        print(f"store {quote(store)}: {len(selected) - len(pending)} scenes already judged there")
+    if earlier:
+        print(f"store {quote(store)}: {len(earlier)} scenes already judged there")
         for s in selected:
-            if stored.has(s):
-                print(_row(stored.result(s)) + "  (stored)", flush=True)
+            if str(s.path) in earlier:
+                print(_row(earlier[str(s.path)]) + "  (stored)", flush=True)
     if jobs == 1:
         _run_serial(tasks, on_outcome)
     else:
         _run_parallel(tasks, jobs, on_outcome)
-    if stored is not None:  # the suite's order, stored results included
+    if earlier:  # the suite's order, stored results included
         fresh = {str(scene.path): r for scene, r in zip(pending, results, strict=True)}
-        results = [fresh.get(str(s.path)) or stored.result(s) for s in selected]
+        results = [fresh.get(str(s.path)) or earlier[str(s.path)] for s in selected]
     suite = SuiteResult(results, time.perf_counter() - start, tuple(faults))
     _print_summary(suite)
     record = _write_outputs(suite, outputs, json_path, junit, github)
