@@ -62,11 +62,6 @@ def _has_colour(roles: dict[str, int]) -> bool:
     return all(c in roles for c in _COLOUR) or _GREY in roles
 
 
-def colour_layers(names: Sequence[str]) -> list[str]:
-    """The layers of these channel names that have R, G, B or Y ('' the top level)."""
-    return sorted(name for name, roles in _roles(names).items() if _has_colour(roles))
-
-
 def _pick_layer(layers: dict[str, dict[str, int]], layer: str | None) -> str:
     # `layer` wins where the file has it. A file with no named layers at all is read as
     # if none was named (a plain RGB reference beside a multi-layer render; the caller
