@@ -24,7 +24,7 @@ import numpy as np
 
 from . import limits, transform
 from .errors import SceneError
-from .regular_file import InputFileError, read_bounded
+from .regular_file import InputFileError, InputTooLarge, read_bounded
 from .xml_tree import XmlCount, XmlNode, parse_xml
 
 # The key of a plugin dictionary that says where it was written: a `Where`.
@@ -262,7 +262,7 @@ def _read_file(path: Path, read: _Read, include: XmlNode | None = None) -> XmlNo
         why = f"cannot read: {err.strerror}" if not isinstance(err, InputFileError) else str(err)
         if include is None:
             raise SceneError(path, "", why) from None
-        if "limit" in why:  # the size limit counts the scene and every include together
+        if isinstance(err, InputTooLarge):  # the limit counts the scene and its includes
             why += " (a scene and its includes share it)"
         raise _fail(include, f"'{include.attrs.get('filename', '')}' ({path}): {why}") from None
     read.sources.append((path, data))

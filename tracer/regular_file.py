@@ -29,6 +29,10 @@ class InputFileError(ValueError):
     """An input path that names no readable regular file, or one over its size limit."""
 
 
+class InputTooLarge(InputFileError):
+    """A regular file that holds more than its size limit (`read_bounded`)."""
+
+
 def _kind(mode: int) -> str:
     return next((name for test, name in _KINDS if test(mode)), "not a regular file")
 
@@ -69,9 +73,9 @@ def read_bounded(path: str | Path, limit: int) -> bytes:
     """The bytes of regular file `path`; InputFileError when it holds more than `limit`."""
     size = check_regular(path).st_size
     if size > limit:
-        raise InputFileError(f"{size} bytes exceed the limit {limit}")
+        raise InputTooLarge(f"{size} bytes exceed the limit {limit}")
     with open_regular(path) as f:
         data = f.read(limit + 1)
     if len(data) > limit:
-        raise InputFileError(f"more than {limit} bytes (the limit)")
+        raise InputTooLarge(f"more than {limit} bytes (the limit)")
     return data

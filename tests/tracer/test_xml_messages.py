@@ -60,3 +60,16 @@ def test_parameters_may_be_numbers_as_in_mitsubas_load_file():
     assert (scene.camera.width, scene.render.spp) == (20, 4)
     with pytest.raises(TypeError, match="parameter 'res': expected a string or a number, got list"):
         tracer.load_scene(HERE / "docs-style-first.xml", parameters={"res": [20]})
+
+
+def test_an_include_over_the_size_limit_says_the_files_share_it(tmp_path, monkeypatch):
+    from tracer import limits
+
+    monkeypatch.setattr(limits, "MAX_SCENE_BYTES", 2000)
+    (tmp_path / "big.xml").write_text('<scene version="3.0.0"><!--' + "x" * 1500 + "--></scene>")
+    path = write(tmp_path, '<include filename="big.xml"/>\n' + SPHERE)
+    with pytest.raises(tracer.SceneError) as caught:
+        tracer.load_scene(path)
+    text = str(caught.value)
+    assert f"<include>: 'big.xml' ({tmp_path / 'big.xml'}): " in text
+    assert "exceed the limit" in text and text.endswith("(a scene and its includes share it)")
