@@ -14,6 +14,7 @@ find_package(nanobind CONFIG REQUIRED)
 # The core is plain C++: a static library that a C++ test could link alone.
 add_library(tracer_core STATIC
   tracer/src/bvh.cpp
+  tracer/src/bvh_tree.cpp
   tracer/src/direction_grid.cpp
   tracer/src/mirror_grid.cpp
   tracer/src/scene.cpp

@@ -146,9 +146,10 @@ def build_core_scene(
                     plan.mesh_behind_facets,
                     plan.direction_grids,
                     integrator == "path",
+                    plan.primitive_bvh_min,
                 ]
             ],
-            13,
+            14,
         ),
         core_faults(faults),
     )

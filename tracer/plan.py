@@ -4,12 +4,14 @@ Model only what a scene needs: a scene whose only object is convex (or a lone
 plane or triangle) with a one-sided material cannot shadow itself, so no
 shadow rays are traced; where the scene's triangles are one mesh lying behind
 each of its facets (a convex mesh), shadow rays leaving its front faces skip
-its BVH; a scene without reflective materials traces no
-reflected rays; triangles go into a BVH, analytic primitives are tested in a
-flat loop by kind; camera and shadow rays test only the bounded primitives that
-lie in their direction from the camera or their light (direction grids, the
-core's direction_grid.h), and so do camera rays reflected off a mirror plane,
-from the camera's image across it (mirror_grid.h). `tracer render --explain`
+its BVH; a scene without reflective materials traces no reflected rays;
+triangles go into a BVH, and so do the spheres and the finite cylinders of a
+scene with many of them (a BVH per kind, primitive_bvh.h); the rest of the
+analytic primitives are tested in a flat loop by kind; camera and shadow rays
+test only the bounded primitives that lie in their direction from the camera
+or their light (direction grids, the core's direction_grid.h), and so do camera
+rays reflected off a mirror plane, from the camera's image across it
+(mirror_grid.h). `tracer render --explain`
 prints the plan.
 """
 
@@ -33,6 +35,9 @@ _SELF_UNSHADOWED = (Sphere, Plane, InfiniteCylinder, FiniteCylinder, Triangle)
 GRID_MAX_PRIMITIVES = 64
 # The most reflective planes given a mirror grid (the core's Scene::kMaxMirrorGrids).
 MIRROR_GRID_MAX_PLANES = 8
+# The fewest spheres (or finite cylinders) that get a BVH of their own: the core's
+# constant, read from it. A test lowers it to put every scene's kinds in BVHs.
+PRIMITIVE_BVH_MIN: int = _core.PRIMITIVE_BVH_MIN
 
 
 @dataclass(frozen=True)
@@ -52,10 +57,14 @@ class Plan:
     # Reflective planes whose reflections of camera rays look their candidates up
     # by direction from the camera's mirror image (the core's mirror_grid.h).
     mirror_planes: int = 0
+    # A kind with at least this many spheres or finite cylinders goes into a BVH of
+    # its own (0: none); the kinds that do, by name.
+    primitive_bvh_min: int = 0
+    primitive_bvh_kinds: tuple[str, ...] = ()
 
 
 # The specialisations by name, for turning one off at a time (the bench does).
-SPECIALISATIONS = ("no-shadow-rays", "mesh-behind-facets", "direction-grids")
+SPECIALISATIONS = ("no-shadow-rays", "mesh-behind-facets", "direction-grids", "primitive-bvh")
 
 
 def make_plan(
@@ -96,6 +105,7 @@ def make_plan(
     behind = "mesh-behind-facets" in allowed and shadow and _sole_mesh_behind_its_facets(objects)
     grids, grid_why = _direction_grids(objects, "direction-grids" in allowed)
     mirrors = sum(isinstance(o, Plane) and o.material in reflective for o in objects)
+    bvh_min, bvh_kinds = _primitive_bvhs(objects, "primitive-bvh" in allowed, numerics)
     return Plan(
         shadow,
         why,
@@ -107,6 +117,8 @@ def make_plan(
         direction_grids=grids,
         grid_reason=grid_why,
         mirror_planes=min(mirrors, MIRROR_GRID_MAX_PLANES) if grids and reflection else 0,
+        primitive_bvh_min=bvh_min,
+        primitive_bvh_kinds=bvh_kinds,
     )
 
 
@@ -137,6 +149,19 @@ def _direction_grids(objects, specialise: bool) -> tuple[bool, str]:
     )
 
 
+def _primitive_bvhs(objects, specialise: bool, numerics: str) -> tuple[int, tuple[str, ...]]:
+    """The core's primitive_bvh_min setting, and the kinds that get a BVH by it.
+    The tutorial's float tests can hit outside a box, so that mode keeps its loops."""
+    if not specialise or numerics_flags(numerics)[0]:
+        return 0, ()
+    counts = {
+        "sphere": sum(isinstance(o, Sphere) for o in objects),
+        "cylinder-finite": sum(isinstance(o, FiniteCylinder) for o in objects),
+    }
+    kinds = tuple(k for k, n in counts.items() if n >= PRIMITIVE_BVH_MIN)
+    return PRIMITIVE_BVH_MIN, kinds
+
+
 def _sole_mesh_behind_its_facets(objects) -> bool:
     """Whether the scene's triangles are one object lying behind each of its facets."""
     meshes = [o for o in objects if isinstance(o, Mesh | Triangle)]
@@ -165,11 +190,24 @@ def _grid_line(plan: Plan, numerics: str) -> str:
     )
 
 
+_KIND_PLURALS = {"sphere": "spheres", "cylinder-finite": "finite cylinders"}
+
+
+def _analytic_line(plan: Plan) -> str:
+    if not plan.primitive_bvh_kinds:
+        return f"analytic primitives: {plan.analytic}, tested in a flat loop by kind (no BVH)"
+    kinds = " and ".join(_KIND_PLURALS[k] for k in plan.primitive_bvh_kinds)
+    return (
+        f"analytic primitives: {plan.analytic}; the {kinds} in a BVH per kind "
+        f"(a kind of at least {plan.primitive_bvh_min} gets one), the rest in a flat loop by kind"
+    )
+
+
 def explain(plan: Plan, adaptive: bool, numerics: str, threads: int | None) -> list[str]:
     """The plan as lines a person reads."""
     return [
         f"precision: {plan.precision} throughout (numerics '{numerics}')",
-        f"analytic primitives: {plan.analytic}, tested in a flat loop by kind (no BVH)",
+        _analytic_line(plan),
         f"triangles: {plan.triangles}"
         + (
             f", in a binned-SAH BVH of 4-wide nodes ({_core.box_test()} box tests), watertight test"

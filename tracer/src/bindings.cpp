@@ -80,7 +80,6 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
     if (offset < 0 || offset > int(Offset::kSkipSelf)) throw std::invalid_argument("bad offset");
     s.numerics = {tutorial, Offset(offset)};
     s.triangle_test = tutorial ? TriangleTest::kTutorial : TriangleTest::kWatertight;
-    s.bvh.build(s.triangles);
     require_columns(materials, 8, "materials");
     for (size_t i = 0; i < materials.shape(0); ++i)
         s.materials.push_back({vec_at(materials, i, 0), materials(i, 3), vec_at(materials, i, 4),
@@ -93,7 +92,7 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
     require_columns(camera, 12, "camera");
     s.camera = Camera::look_at(vec_at(camera, 0, 0), vec_at(camera, 0, 3), vec_at(camera, 0, 6),
                                camera(0, 9), int(camera(0, 10)), int(camera(0, 11)));
-    require_columns(settings, 13, "settings");
+    require_columns(settings, 14, "settings");
     s.settings.spp = int(settings(0, 0));
     s.settings.max_depth = int(settings(0, 1));
     s.settings.background = vec_at(settings, 0, 2);
@@ -105,9 +104,17 @@ Scene make_scene(Rows spheres, IntRows sphere_info, Rows planes, IntRows plane_i
     s.settings.triangles_behind_facets = settings(0, 10) != 0.0;
     s.settings.direction_grids = settings(0, 11) != 0.0;
     s.settings.specification = settings(0, 12) != 0.0;
+    s.settings.primitive_bvh_min = int(settings(0, 13));
     s.faults = faults;
     s.faults.light_scale = 1.0;  // already applied to the lights above
-    s.build_direction_grids();
+    {
+        // The acceleration structures take seconds on big scenes: other Python
+        // threads run meanwhile.
+        nb::gil_scoped_release release;
+        s.bvh.build(s.triangles);
+        s.build_direction_grids();
+        s.build_primitive_bvhs();
+    }
     return s;
 }
 
@@ -179,6 +186,7 @@ NB_MODULE(_core, m) {
     m.doc() = "C++ core of the Whitted tracer";
     // The core's constants, read by the Python package rather than copied there.
     m.attr("MAX_LIGHTS") = kMaxLights;
+    m.attr("PRIMITIVE_BVH_MIN") = kPrimitiveBvhMin;
     m.attr("KINDS") = names(kKindNames, kKindCount);
     m.attr("DECISIONS") = names(kDecisionNames, kDecisionCount);
     nb::class_<Faults>(m, "Faults")
@@ -192,8 +200,8 @@ NB_MODULE(_core, m) {
         .def_rw("light_scale", &Faults::light_scale);
     nb::class_<Scene>(m, "Scene");
     m.def("make_scene", &make_scene);
-    // How scenes built now test a BVH node's four boxes (Bvh::avx_available).
-    m.def("box_test", [] { return Bvh::box_test(Bvh::avx_available()); });
+    // How scenes built now test a BVH node's four boxes (BvhTree::avx_available).
+    m.def("box_test", [] { return BvhTree::box_test(BvhTree::avx_available()); });
     m.def("intersect", &intersect_batch);
     m.def("shadow_query", [](const Scene &scene, Rows origins, Rows directions, Rows lights) {
         if (lights.shape(0) != origins.shape(0) || lights.shape(1) != 3)
@@ -216,7 +224,9 @@ NB_MODULE(_core, m) {
         d["vertices"] = s.triangles.vertices.size();
         d["bvh_nodes"] = s.bvh.node_count();
         d["bvh_bytes"] = s.bvh.bytes();
-        d["bvh_box_test"] = Bvh::box_test(s.bvh.avx());
+        d["bvh_box_test"] = BvhTree::box_test(s.bvh.avx());
+        d["sphere_bvh_nodes"] = s.sphere_bvh.node_count();
+        d["cylinder_bvh_nodes"] = s.cylinder_bvh.node_count();
         d["triangle_bytes"] =
             (s.triangles.vertices.size() + s.triangles.normals.size()) * sizeof(Vec3) +
             (s.triangles.indices.size() + s.triangles.group.size()) * 4;

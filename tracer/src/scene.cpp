@@ -1,5 +1,7 @@
 #include "scene.h"
 
+#include <algorithm>
+#include <cmath>
 #include <type_traits>
 
 #include "primitive_hit.h"
@@ -69,6 +71,64 @@ bool any_of(const std::vector<Prim> &prims, int kind, PrimRef skip, const Ray &r
     return false;
 }
 
+// The leaves of a kind's BVH, tested as the kind's loop tests its primitives:
+// the nearest (nearest_of) or any (any_of) hit, never on primitive `skip`.
+template <bool kAnyHit, typename Prim>
+struct KindLeaf {
+    const Prim *prims;
+    const int32_t *order;
+    const Ray &ray;
+    int kind, skip;
+    PrimRef &best;
+    bool found = false;
+
+    bool operator()(int first, int count, Interval &range) {
+        for (int k = first; k < first + count; ++k) {
+            const int i = order[k];
+            if (i == skip) continue;
+            // A tie at equal t goes to the lowest index, as in the kind's loop,
+            // whatever order the traversal takes.
+            Interval r = range;
+            if (!kAnyHit && found && i < best.index) r.hi = std::nextafter(range.hi, kInfinity);
+            double t;
+            int part;
+            if (!hit_part<false>(prims[i], ray, r, t, part)) continue;
+            found = true;
+            if (kAnyHit) return true;
+            range.hi = t, best = {kind, i, part};
+        }
+        return false;
+    }
+};
+
+// One kind's nearest hit or any hit: through its BVH where it has one, else its loop.
+template <bool kTutorial, typename Prim, typename Ids>
+bool nearest_in(const std::vector<Prim> &prims, const PrimitiveBvh<Prim> &bvh, int kind,
+                PrimRef skip, const Ray &ray, Interval &range, PrimRef &best, Ids which) {
+    if constexpr (!kTutorial && std::is_same_v<Ids, Every>) {
+        if (bvh.built()) {
+            KindLeaf<false, Prim> leaf{prims.data(), bvh.order(),         ray,
+                                       kind,         skip.index_in(kind), best};
+            return bvh.template traverse<false>(ray, range, leaf);
+        }
+    }
+    return nearest_of<kTutorial>(prims, kind, skip, ray, range, best, which);
+}
+
+template <bool kTutorial, typename Prim, typename Ids>
+bool any_in(const std::vector<Prim> &prims, const PrimitiveBvh<Prim> &bvh, int kind, PrimRef skip,
+            const Ray &ray, Interval range, Ids which) {
+    if constexpr (!kTutorial && std::is_same_v<Ids, Every>) {
+        if (bvh.built()) {
+            PrimRef unused;
+            KindLeaf<true, Prim> leaf{prims.data(), bvh.order(),         ray,
+                                      kind,         skip.index_in(kind), unused};
+            return bvh.template traverse<true>(ray, range, leaf);
+        }
+    }
+    return any_of<kTutorial>(prims, kind, skip, ray, range, which);
+}
+
 // The cullable primitives a query visits: every one, or a grid cell's candidates.
 template <typename Ids>
 struct Bounded {
@@ -90,12 +150,13 @@ bool intersect_kinds(const Scene &s, const Ray &ray, Interval range, double &t_h
                      PrimRef &hit_ref, PrimRef skip, Bounded<Ids> which) {
     // The nearest hit so far stays local and is written out once (store_whole).
     PrimRef best;
-    bool found = nearest_of<kTutorial>(s.spheres, kSphere, skip, ray, range, best, which.spheres);
+    bool found = nearest_in<kTutorial>(s.spheres, s.sphere_bvh, kSphere, skip, ray, range, best,
+                                       which.spheres);
     found |= nearest_of<kTutorial>(s.planes, kPlane, skip, ray, range, best);
     found |= nearest_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite, skip, ray, range, best,
                                    which.infinite);
-    found |= nearest_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, best,
-                                   which.cylinders);
+    found |= nearest_in<kTutorial>(s.finite_cylinders, s.cylinder_bvh, kCylinderFinite, skip, ray,
+                                   range, best, which.cylinders);
     int tri;
     double t;
     if (which.triangles &&
@@ -111,14 +172,16 @@ template <bool kTutorial, typename Ids>
 bool occluded_kinds(const Scene &s, const Ray &ray, Interval range, PrimRef skip,
                     bool clear_of_triangles, Bounded<Ids> which, int32_t *last_triangle) {
     const int ignore = s.faults.shadow_ignores_kind;
-    if (ignore != kSphere && any_of<kTutorial>(s.spheres, kSphere, skip, ray, range, which.spheres))
+    if (ignore != kSphere &&
+        any_in<kTutorial>(s.spheres, s.sphere_bvh, kSphere, skip, ray, range, which.spheres))
         return true;
     if (ignore != kPlane && any_of<kTutorial>(s.planes, kPlane, skip, ray, range)) return true;
     if (ignore != kCylinderInfinite && any_of<kTutorial>(s.infinite_cylinders, kCylinderInfinite,
                                                          skip, ray, range, which.infinite))
         return true;
     if (ignore != kCylinderFinite &&
-        any_of<kTutorial>(s.finite_cylinders, kCylinderFinite, skip, ray, range, which.cylinders))
+        any_in<kTutorial>(s.finite_cylinders, s.cylinder_bvh, kCylinderFinite, skip, ray, range,
+                          which.cylinders))
         return true;
     if (clear_of_triangles || !which.triangles) return false;
     return s.bvh.occluded(s.triangles, ray, range, s.triangle_test, skip.triangle_index(), ignore,
@@ -179,6 +242,27 @@ void Scene::build_direction_grids() {
         mirror_grids[i] = MirrorGrid(planes[i], camera.position, bounds);
         ++mirrors;
     }
+}
+
+void Scene::build_primitive_bvhs() {
+    sphere_bvh.clear();
+    cylinder_bvh.clear();
+    const int min = settings.primitive_bvh_min;
+    if (min <= 0 || numerics.tutorial_intersect || settings.virtual_dispatch) return;
+    const bool spheres_fit = int(spheres.size()) >= min;
+    const bool cylinders_fit = int(finite_cylinders.size()) >= min;
+    if (!spheres_fit && !cylinders_fit) return;
+    // The scene's reach (primitive_bvh.h's kReachSlack): its largest coordinate.
+    double reach = 0.0;
+    auto add = [&](Vec3 p, double r) {
+        reach = std::max({reach, std::fabs(p.x) + r, std::fabs(p.y) + r, std::fabs(p.z) + r});
+    };
+    add(camera.position, 0.0);
+    for (const PointLight &l : lights) add(l.position, 0.0);
+    for (const Sphere &p : spheres) add(p.center, p.radius);
+    for (const FiniteCylinder &c : finite_cylinders) add(c.bound.center, c.bound.radius);
+    if (spheres_fit) sphere_bvh.build(spheres, reach);
+    if (cylinders_fit) cylinder_bvh.build(finite_cylinders, reach);
 }
 
 bool Scene::triangles_behind(PrimRef from, Vec3 n) const {

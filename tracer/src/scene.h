@@ -16,6 +16,7 @@
 #include "faults.h"
 #include "mirror_grid.h"
 #include "plane.h"
+#include "primitive_bvh.h"
 #include "sphere.h"
 #include "triangle.h"
 
@@ -68,7 +69,14 @@ struct Settings {
     // Trace each camera ray alone through trace_path, the model's statement
     // (trace_path.h), instead of the integrator's lanes: to check their bytes.
     bool specification = false;
+    // A kind of bounded analytic primitive (spheres, finite cylinders) with at
+    // least this many goes into a BVH of its own (primitive_bvh.h); 0: none.
+    int primitive_bvh_min = 0;
 };
+
+// The fewest spheres (or finite cylinders) worth a BVH, where plan.py allows one:
+// below it the kind's loop is as fast (tracer/plan.py reads this, exported).
+constexpr int kPrimitiveBvhMin = 16;
 
 // Which primitive a hit is on: its kind, its index within that kind's array and,
 // for finite cylinders, the part (side or cap).
@@ -124,6 +132,9 @@ struct Scene {
     TriangleSet triangles;  // explicit triangles and meshes, in one BVH
     Bvh bvh;
     TriangleTest triangle_test = TriangleTest::kWatertight;
+    // With settings.primitive_bvh_min, the kinds' BVHs (empty ones otherwise).
+    PrimitiveBvh<Sphere> sphere_bvh;
+    PrimitiveBvh<FiniteCylinder> cylinder_bvh;
     Numerics numerics;
     // PrimInfo per analytic primitive, one array per kind; triangles carry theirs in groups.
     std::vector<PrimInfo> info[kCylinderFinite + 1];
@@ -148,6 +159,10 @@ struct Scene {
     // tests run (the tutorial's float tests can hit outside a bound's slack) and
     // no spawned ray skips the primitive it leaves (cell lists never skip one).
     void build_direction_grids();
+    // Builds the kinds' BVHs where settings.primitive_bvh_min asks for them and the
+    // robust tests run (their boxes hold what those tests can hit, not the
+    // tutorial's float tests).
+    void build_primitive_bvhs();
 
     PrimInfo info_of(PrimRef ref) const {
         if (ref.kind == kTriangle || ref.kind == kMesh) {
