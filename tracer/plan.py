@@ -32,9 +32,9 @@ _SELF_UNSHADOWED = (Sphere, Plane, InfiniteCylinder, FiniteCylinder, Triangle)
 
 # The most spheres, finite and infinite cylinders a direction grid takes (the
 # core's DirectionGrid::kMaxPrimitives): its build tests each in each of its 6144 cells.
-GRID_MAX_PRIMITIVES = 64
+GRID_MAX_PRIMITIVES: int = _core.GRID_MAX_PRIMITIVES
 # The most reflective planes given a mirror grid (the core's Scene::kMaxMirrorGrids).
-MIRROR_GRID_MAX_PLANES = 8
+MIRROR_GRID_MAX_PLANES: int = _core.MIRROR_GRID_MAX_PLANES
 # The fewest spheres (or finite cylinders) that get a BVH of their own: the core's
 # constant, read from it. A test lowers it to put every scene's kinds in BVHs.
 PRIMITIVE_BVH_MIN: int = _core.PRIMITIVE_BVH_MIN

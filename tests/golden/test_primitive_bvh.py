@@ -135,3 +135,14 @@ def test_the_plan_builds_bvhs_only_where_the_tests_fit_the_boxes():
     spec["objects"] = _crowd(plan.PRIMITIVE_BVH_MIN, 0)["objects"][: plan.PRIMITIVE_BVH_MIN + 1]
     enough = tracer.load_dict(spec)
     assert tracer._core.stats(build_core_scene(enough))["sphere_bvh_nodes"] > 0
+
+
+def test_a_crowd_renders_the_same_with_no_grid_and_no_bvh():
+    # Over 64 primitives (the grids' old bound), grids and BVHs together against neither.
+    scene = tracer.load_dict(_crowd(300, 60))
+    assert tracer.make_plan(scene).direction_grids
+    for numerics in ("robust", "robust-epsilon"):
+        fast = tracer.render(scene, spp=9, numerics=numerics)
+        plain = tracer.render(scene, spp=9, numerics=numerics, specialise=False)
+        names, pixels = pixels_differing(fast, plain)
+        assert not names, f"{numerics}: {names} differ in {pixels} pixels"

@@ -187,6 +187,8 @@ NB_MODULE(_core, m) {
     // The core's constants, read by the Python package rather than copied there.
     m.attr("MAX_LIGHTS") = kMaxLights;
     m.attr("PRIMITIVE_BVH_MIN") = kPrimitiveBvhMin;
+    m.attr("GRID_MAX_PRIMITIVES") = DirectionGrid::kMaxPrimitives;
+    m.attr("MIRROR_GRID_MAX_PLANES") = Scene::kMaxMirrorGrids;
     m.attr("KINDS") = names(kKindNames, kKindCount);
     m.attr("DECISIONS") = names(kDecisionNames, kDecisionCount);
     nb::class_<Faults>(m, "Faults")

@@ -82,9 +82,11 @@ class DirectionGrid {
     static constexpr double kCellInflation = 1e-9;
     // The most cullable analytic primitives (spheres, finite and infinite
     // cylinders) a grid takes: its build tests each in every cell (6 x kCells^2),
-    // so past this many the build would cost more than a small render saves.
-    // tracer/plan.py reads the same bound.
-    static constexpr int kMaxPrimitives = 64;
+    // about 0.1 s per grid for 2,000 (one thread, this project's 2-core VM: 2,000
+    // spheres and 4 lights build in 0.22 s, with 32 lights in 1.2 s), which the
+    // 1080p render of such a scene repays many times over (python -m
+    // harness.speed_targets). tracer/plan.py reads it (_core.GRID_MAX_PRIMITIVES).
+    static constexpr int kMaxPrimitives = 2048;
     // How far, relative to its length, a rounded shadow ray's end can lie from the
     // light: o + (L - o) rounds once per component, sqrt(3) x 2^-53.
     static constexpr double kEndRounding = 1.93e-16;

@@ -152,7 +152,7 @@ struct Scene {
     // With them, per plane, the grid of its reflections of camera rays, for the
     // first kMaxMirrorGrids reflective planes (an empty one for any other plane;
     // an empty vector where there are none).
-    static constexpr int kMaxMirrorGrids = 8;  // tracer/plan.py reads the same bound
+    static constexpr int kMaxMirrorGrids = 8;  // exported: _core.MIRROR_GRID_MAX_PLANES
     std::vector<MirrorGrid> mirror_grids;
 
     // Builds the grids where settings.direction_grids asks for them, the robust
