@@ -18,15 +18,15 @@ struct Case {
 // 0 (a double root at 0), at 1 (where a slip in the q == 0 test would show) and
 // at other values, with b of both signs.
 constexpr Case kCases[] = {
-    {1.0, -0.5, 0.0, true, 0.0, 1.0},    // t^2 - t: q = 1
-    {1.0, 0.5, 0.0, true, -1.0, 0.0},    // t^2 + t: q = -1
-    {1.0, 0.0, 0.0, true, 0.0, 0.0},     // t^2: q = 0, a double root at 0
-    {1.0, -1.5, 2.0, true, 1.0, 2.0},    // (t - 1)(t - 2): q = 2
-    {2.0, -3.0, 4.0, true, 1.0, 2.0},    // 2 (t - 1)(t - 2): q = 4
-    {1.0, 1.0, -3.0, true, -3.0, 1.0},   // (t + 3)(t - 1): q = -3
-    {4.0, -2.0, 1.0, true, 0.5, 0.5},    // (2t - 1)^2: a double root, disc 0
-    {1.0, 0.0, 1.0, false, 0.0, 0.0},    // t^2 + 1: none
-    {0.0, -1.0, 1.0, false, 0.0, 0.0},   // a = 0 is refused
+    {1.0, -0.5, 0.0, true, 0.0, 1.0},   // t^2 - t: q = 1
+    {1.0, 0.5, 0.0, true, -1.0, 0.0},   // t^2 + t: q = -1
+    {1.0, 0.0, 0.0, true, 0.0, 0.0},    // t^2: q = 0, a double root at 0
+    {1.0, -1.5, 2.0, true, 1.0, 2.0},   // (t - 1)(t - 2): q = 2
+    {2.0, -3.0, 4.0, true, 1.0, 2.0},   // 2 (t - 1)(t - 2): q = 4
+    {1.0, 1.0, -3.0, true, -3.0, 1.0},  // (t + 3)(t - 1): q = -3
+    {4.0, -2.0, 1.0, true, 0.5, 0.5},   // (2t - 1)^2: a double root, disc 0
+    {1.0, 0.0, 1.0, false, 0.0, 0.0},   // t^2 + 1: none
+    {0.0, -1.0, 1.0, false, 0.0, 0.0},  // a = 0 is refused
 };
 
 }  // namespace
