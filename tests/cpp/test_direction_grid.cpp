@@ -28,7 +28,7 @@ int grid_violations() {
         return int(!lists(c.spheres(), c.sphere_count(), j) && s.intersect(ray, range, t)) +
                int(!lists(c.infinite(), c.infinite_count(), j) && cyl.intersect(ray, range, t));
     };
-    const int n = DirectionGrid::kCells, spheres = DirectionGrid::kMaxPrimitives;
+    const int n = DirectionGrid::kCells, spheres = 64;  // per apex
     int bad = 0;
     for (int k = 0; k < 100; ++k) {
         const Vec3 apex = unit() * std::pow(10.0, 4.0 * next() - 1.0);
@@ -94,4 +94,22 @@ TEST(direction_grids_keep_the_image) {
     CHECK(!s.camera_grid.empty(), "no camera grid built");
     CHECK(render(s, 2, listed), "non-finite image with grids");
     CHECK(all == listed, "direction grids change the image");
+}
+
+// A far-end grid (shadow rays ending at a light) vouches only for rays whose rounded
+// end stays within half the cull margin of the apex: no longer than
+// 0.5 kSlack nearest / kEndRounding, `nearest` the distance from the apex to the
+// nearest bound's far side. Here the sphere's far side is 2 from the apex, so the
+// span is about 5.2e6, though the sphere's centre is 1001 from the origin.
+TEST(far_end_grids_refuse_rays_past_their_span) {
+    const Vec3 apex{1000, 0, 0};
+    const GridBounds bounds{{{{1001, 0, 0}, 1.0}}, {}, {}, {}};
+    const DirectionGrid to(apex, bounds, true);
+    const double span = 0.5 * BoundingSphere::kSlack * 2.0 / DirectionGrid::kEndRounding;
+    const Vec3 d = normalize(Vec3{1, 0.2, 0.1});
+    Candidates c;
+    CHECK(to.candidates(d * (0.9 * span), c), "a ray within the span is refused");
+    CHECK(!to.candidates(d * (1.1 * span), c), "a ray past the span is vouched for");
+    const DirectionGrid from(apex, bounds, false);  // rays from the apex: any length
+    CHECK(from.candidates(d * (1e3 * span), c), "a camera grid refuses a long ray");
 }
