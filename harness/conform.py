@@ -37,7 +37,7 @@ from .noise_gate import (
     predicted_maps,
     tracer_replica,
 )
-from .scene_files import load_scene_file, scene_files
+from .scene_files import load_scene_file, scene_files, shared_parameters
 
 log = logging.getLogger("tracer.conform")
 # Mitsuba's samples per pixel in the suite. Anti-aliased edges are the only
@@ -437,16 +437,21 @@ def select_scenes(
     parameters: dict[str, str] | None = None,
 ) -> list[tracer.Scene]:
     """Load the scenes (a folder stands for its *.toml and *.xml) and keep those declaring
-    `feature`; `parameters` are the ``-D`` values of the XML scenes.
+    `feature`; `parameters` are the ``-D`` values of the XML scenes (over several files,
+    each takes those it uses: `harness.scene_files.SharedParameters`).
 
     Every file is loaded before any error is raised: `BadInputs` lists each refused one.
     """
     scenes, refused = [], []
-    for f in scene_files(paths):
+    files = scene_files(paths)
+    shared = shared_parameters(files, parameters)
+    for f in files:
         try:
-            scenes.append(load_scene_file(f, allow_outside, parameters))
+            scenes.append(load_scene_file(f, allow_outside, parameters, shared))
         except tracer.SceneError as err:
             refused.append(err)
+    if shared is not None and (err := shared.unused_error()) is not None:
+        refused.append(err)
     if refused:
         raise BadInputs(refused)
     if feature is not None:

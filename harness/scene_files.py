@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import tracer
+from tracer.errors import UnusedParameters
 
 # What a folder holds that is a scene: TOML scenes and Mitsuba 3 XML scenes.
 SCENE_SUFFIXES = (".toml", ".xml")
@@ -24,11 +25,39 @@ def scene_files(paths: Sequence[str | Path]) -> list[Path]:
     return out
 
 
+@dataclass
+class SharedParameters:
+    """``-D`` values given to several scene files at once (a folder, many paths):
+    each XML file takes those its ``$name``s use, and a value that no file uses is
+    the mistake Mitsuba refuses in one file (`unused_error`)."""
+
+    given: dict[str, str]
+    used: set[str] = field(default_factory=set)
+
+    def unused_error(self) -> tracer.SceneError | None:
+        unused = sorted(set(self.given) - self.used)
+        if not unused:
+            return None
+        names = ", ".join(f"${name}" for name in unused)
+        return tracer.SceneError("-D", "", f"{names}: used by none of the scene files")
+
+
+def shared_parameters(
+    files: Sequence[Path], parameters: dict[str, str] | None
+) -> SharedParameters | None:
+    """The rule for `parameters` over `files`: shared where there are several files."""
+    return SharedParameters(dict(parameters)) if parameters and len(files) > 1 else None
+
+
 def load_scene_file(
-    path: Path, allow_outside: bool = False, parameters: dict[str, str] | None = None
+    path: Path,
+    allow_outside: bool = False,
+    parameters: dict[str, str] | None = None,
+    shared: SharedParameters | None = None,
 ) -> tracer.Scene:
     """`tracer.load_scene`, with ``-D`` `parameters` for an XML scene only (a TOML
-    scene beside it in a folder has no ``$name``).
+    scene beside it in a folder has no ``$name``). With `shared`, the file takes only
+    the values it uses, and those are added to `shared.used`.
 
     An XML scene declares no features: the importer names those its content shows
     (kinds, lights, reflection, ...), and here the mask-bearing words a probe render
@@ -37,10 +66,19 @@ def load_scene_file(
     """
     path = Path(path)
     xml = path.suffix.lower() == ".xml"
-    scene = tracer.load_scene(
-        path, allow_outside=allow_outside, parameters=parameters if xml else None
-    )
-    return with_shown_features(scene) if xml else scene
+    if not xml:
+        return tracer.load_scene(path, allow_outside=allow_outside)
+    given = dict(shared.given if shared is not None else parameters or {})
+    try:
+        scene = tracer.load_scene(path, allow_outside=allow_outside, parameters=given)
+    except UnusedParameters as err:
+        if shared is None:
+            raise
+        given = {k: v for k, v in given.items() if k not in err.names}
+        scene = tracer.load_scene(path, allow_outside=allow_outside, parameters=given)
+    if shared is not None:
+        shared.used |= set(given)
+    return with_shown_features(scene)
 
 
 def with_shown_features(scene: tracer.Scene) -> tracer.Scene:

@@ -30,6 +30,17 @@ class SceneError(ValueError):
         super().__init__(one_line(f"{where}: {message}"))
 
 
+class UnusedParameters(SceneError):
+    """Parameters given for an XML scene that no ``$name`` of its files uses (as
+    Mitsuba refuses them); `names` lists them, so a caller loading many scenes with
+    one set of values can give each file only those it uses."""
+
+    def __init__(self, file: Path | str, names: list[str]) -> None:
+        self.names = tuple(names)
+        listed = ", ".join(f"${name}" for name in names)
+        super().__init__(file, "", f"parameters given but not used in the file: {listed}")
+
+
 class OutputError(OSError):
     """An output that cannot or must not be written: a folder, an input, a full disk.
 

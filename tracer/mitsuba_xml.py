@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from . import limits, transform
-from .errors import SceneError
+from .errors import SceneError, UnusedParameters
 from .regular_file import InputFileError, InputTooLarge, read_bounded
 from .xml_tree import XmlCount, XmlNode, parse_xml
 
@@ -351,6 +351,5 @@ def read_mitsuba_xml(
         spec[key] = value
     unused = sorted(set(params or {}) - read.used)
     if unused:  # as Mitsuba's own parser: a value given for nothing is a mistake
-        names = ", ".join(f"${name}" for name in unused)
-        raise SceneError(path, "", f"parameters given but not used in the file: {names}")
+        raise UnusedParameters(path, unused)
     return MitsubaXml(spec, tuple(read.sources))

@@ -11,7 +11,7 @@ import tracer
 from tracer.errors import one_line
 
 from ..log import LOGGER
-from ..scene_files import load_scene_file, scene_files
+from ..scene_files import load_scene_file, scene_files, shared_parameters
 from ..undeclared import undeclared_features
 
 
@@ -24,17 +24,23 @@ def validate(
     for each good one, one line on stderr for each bad one (all are checked, not only up
     to the first bad one), and one warning line for a good one whose masks show a feature
     it does not declare (`harness.undeclared`; the exit status stays). `parameters` are
-    the ``-D`` values of XML scenes. Returns the errors."""
+    the ``-D`` values of XML scenes: over several files, each takes those it uses, and
+    one that none uses is an error (`SharedParameters`). Returns the errors."""
     errors = []
-    for path in scene_files(paths):
+    files = scene_files(paths)
+    shared = shared_parameters(files, parameters)
+    for path in files:
         try:
-            scene = load_scene_file(path, allow_outside, parameters)
+            scene = load_scene_file(path, allow_outside, parameters, shared)
         except tracer.SceneError as err:
             errors.append(err)
             print(f"tracer: error: {err}", file=sys.stderr)
             continue
         print(f"ok {one_line(str(path))}")
         _warn_undeclared(path, scene)
+    if shared is not None and (err := shared.unused_error()) is not None:
+        errors.append(err)
+        print(f"tracer: error: {err}", file=sys.stderr)
     return errors
 
 

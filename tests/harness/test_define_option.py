@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from harness.cli import main
+from harness.conform import select_scenes
 from tests.harness.test_cli_inputs import one_error_line
 
 XML = Path(__file__).parents[1] / "tracer" / "xml"
@@ -52,3 +53,18 @@ def test_export_takes_parameters(tmp_path, capsys):
     out = tmp_path / "e.xml"
     assert main(["export", str(FIRST), "-o", str(out), "-D", "res=10"]) == 0
     assert '<integer name="width" value="10"' in out.read_text()
+
+
+def test_over_several_files_each_xml_scene_takes_the_values_it_uses(capsys):
+    # FIRST uses $res and $spp, REFS $spp only: neither is refused for the other's
+    # name, and the values reach each (a folder's files are several files too).
+    refs = XML / "docs-style-refs.xml"
+    assert "$res" not in refs.read_text()
+    assert main(["validate", str(FIRST), str(refs), "-D", "res=8", "-D", "spp=4"]) == 0
+    assert capsys.readouterr().out.count("ok ") == 2
+    # A value no file uses is still the mistake it is for one file.
+    assert main(["validate", str(FIRST), str(refs), "-D", "res=8", "-D", "nothing=1"]) == 2
+    assert "-D: $nothing: used by none of the scene files" in one_error_line(capsys)
+    scenes = select_scenes([FIRST, refs], parameters={"res": "8", "spp": "4"})
+    assert [dict(s.parameters) for s in scenes] == [{"res": "8", "spp": "4"}, {"spp": "4"}]
+    assert scenes[0].camera.width == 8 and scenes[1].render.spp == 4
