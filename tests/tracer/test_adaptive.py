@@ -177,3 +177,36 @@ def test_an_invisible_shadow_on_a_perfect_mirror_costs_no_samples():
     # samples: 25 verified, 14 soft edges).
     assert np.isin(result.decision[boundary], (KEPT, VERIFIED)).all()
     assert (result.decision[boundary] == KEPT).mean() > 0.75
+
+
+def test_a_grey_scene_stays_grey_in_every_pixel_and_decision():
+    # Each channel is computed alike, the kept pixels' quadrature included, so a grey
+    # scene under a white light renders R == G == B bit for bit, whatever a pixel's
+    # decision; a channel left at the pilot's centre would break it on the gradients.
+    scene = scene_from(
+        """
+        [materials.grey]
+        color = [0.5, 0.5, 0.5]
+        reflectivity = 0.25
+        [[lights]]
+        position = [2, 5, -4]
+        intensity = 30
+        [[objects]]
+        type = "sphere"
+        center = [0, 1, 0]
+        radius = 1
+        material = "grey"
+        [[objects]]
+        type = "plane"
+        normal = [0, 1, 0]
+        d = 0
+        material = "grey"
+        """,
+        width=48,
+        height=36,
+        background="[0.2, 0.2, 0.2]",
+    )
+    result = tracer.render(scene, spp=16, adaptive=True)
+    assert {KEPT, REFINED} <= set(np.unique(result.decision).tolist())
+    r, g, b = (result.image[..., k] for k in range(3))
+    assert np.array_equal(r, g) and np.array_equal(g, b)
