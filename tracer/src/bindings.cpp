@@ -226,6 +226,7 @@ NB_MODULE(_core, m) {
         d["vertices"] = s.triangles.vertices.size();
         d["bvh_nodes"] = s.bvh.node_count();
         d["bvh_bytes"] = s.bvh.bytes();
+        d["bvh_shape"] = s.bvh.shape_digest();
         d["bvh_box_test"] = BvhTree::box_test(s.bvh.avx());
         d["sphere_bvh_nodes"] = s.sphere_bvh.node_count();
         d["cylinder_bvh_nodes"] = s.cylinder_bvh.node_count();

@@ -34,6 +34,7 @@ class Bvh {
 
     bool avx() const { return tree_.avx(); }  // this tree's box test (BvhTree::avx)
     size_t node_count() const { return tree_.node_count(); }
+    uint64_t shape_digest() const { return tree_.shape_digest(); }
     size_t bytes() const { return tree_.bytes(); }
     const BoundingSphere &bound() const { return bound_; }  // of every triangle
 

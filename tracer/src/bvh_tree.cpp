@@ -5,6 +5,9 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+
+#include "sampler.h"
 
 namespace tracer {
 
@@ -191,6 +194,25 @@ size_t BvhTree::node_count() const {
     size_t boxes = 1;  // the root's
     for (const BvhNode &n : nodes_) boxes += std::bitset<4>(n.slots).count();
     return boxes;
+}
+
+uint64_t BvhTree::shape_digest() const {
+    uint64_t h = mix64(uint64_t(root_count_));
+    auto add = [&](const void *data, size_t bytes) {
+        const unsigned char *p = static_cast<const unsigned char *>(data);
+        for (size_t i = 0; i < bytes; i += 8) {
+            uint64_t word = 0;
+            std::memcpy(&word, p + i, std::min<size_t>(8, bytes - i));
+            h = mix64(h ^ word);
+        }
+    };
+    add(root_lo_, sizeof root_lo_);
+    add(root_hi_, sizeof root_hi_);
+    for (const BvhNode &n : nodes_) {
+        add(n.lo, sizeof n.lo), add(n.hi, sizeof n.hi), add(n.child, sizeof n.child);
+        add(n.count, sizeof n.count), add(n.axis, sizeof n.axis), add(&n.slots, 1);
+    }
+    return h;
 }
 
 bool BvhTree::avx_available() {

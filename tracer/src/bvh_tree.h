@@ -83,6 +83,10 @@ class BvhTree {
     bool descend(const SlabRay &slab, const Ray &ray, Interval &range, Leaf &leaf) const;
 
     size_t node_count() const;  // boxes: the root's and each filled slot's
+    // A digest of the tree's shape (every node's boxes, children and axes, and the
+    // root's): the same on every machine for the same input, and it changes with
+    // any change to the build, whose tree the tutorial's float tests can see.
+    uint64_t shape_digest() const;
     size_t bytes() const { return nodes_.size() * sizeof(BvhNode); }
     // Whether this tree tests a node's four boxes in one AVX register: where the
     // CPU has AVX and the environment does not set TRACER_NO_AVX. Else they are
