@@ -79,10 +79,13 @@ int mismatches(uint64_t seed, double place, int rays) {
 
 }  // namespace
 
+// Rays per crowd: the case runs under valgrind in CI too (about 50 times slower).
+constexpr int kRays = 15000;
+
 TEST(primitive_bvh_agrees_with_the_loops_on_grazing_rays) {
     for (double place : {0.0, 1e3, 1e6}) {
-        const int bad = mismatches(uint64_t(place) + 11, place, 40000);
-        CHECK(bad == 0, "%d of 40000 grazing rays differ at %g from the origin", bad, place);
+        const int bad = mismatches(uint64_t(place) + 11, place, kRays);
+        CHECK(bad == 0, "%d of %d grazing rays differ at %g from the origin", bad, kRays, place);
     }
 }
 
