@@ -1,14 +1,10 @@
 #include "bvh.h"
 
 #include <algorithm>
-#include <array>
-#include <bitset>
 #include <cfloat>
 #include <cmath>
-#include <cstdlib>
 #include <numeric>
 
-#include "slab_test.h"
 #include "tutorial.h"
 
 namespace tracer {
@@ -56,8 +52,7 @@ void Bvh::build(TriangleSet &tris) {
                                    return !(dot(c, c) > 0.0);
                                }),
                 order.end());
-    Box root;
-    order = tree_.build(boxes, std::move(order), root);
+    order = tree_.build(boxes, std::move(order));
     // Put the triangles in leaf order so each leaf is a contiguous range.
     std::vector<int32_t> indices(3 * order.size()), group(order.size());
     for (size_t i = 0; i < order.size(); ++i) {
@@ -69,7 +64,7 @@ void Bvh::build(TriangleSet &tris) {
     tris.group.swap(group);
     tris.source = order;
     tris.compute_normals();
-    bound_ = order.empty() ? BoundingSphere() : bounding_sphere(tris, root);
+    bound_ = order.empty() ? BoundingSphere() : bounding_sphere(tris, tree_.root_box());
 }
 
 namespace {

@@ -166,12 +166,10 @@ int flatten(const std::vector<BuildNode> &built, int i, std::vector<BvhNode> &ou
 
 }  // namespace
 
-std::vector<int32_t> BvhTree::build(const std::vector<Box> &boxes, std::vector<int32_t> order,
-                                    Box &root_box) {
+std::vector<int32_t> BvhTree::build(const std::vector<Box> &boxes, std::vector<int32_t> order) {
     nodes_.clear();
     root_count_ = 0;
     avx_ = avx_available();
-    root_box = Box();
     if (order.empty()) return order;
     Builder b(boxes, std::move(order));
     b.build(0, int(b.order.size()), 0);
@@ -179,8 +177,6 @@ std::vector<int32_t> BvhTree::build(const std::vector<Box> &boxes, std::vector<i
     const BuildNode &root = b.nodes[0];
     for (int a = 0; a < 3; ++a)
         for (int k = 0; k < 2; ++k) root_lo_[a][k] = root.lo[a], root_hi_[a][k] = root.hi[a];
-    root_box.lo = {root.lo[0], root.lo[1], root.lo[2]};
-    root_box.hi = {root.hi[0], root.hi[1], root.hi[2]};
     if (root.count > 0)
         root_count_ = root.count;
     else

@@ -61,12 +61,17 @@ class BvhTree {
     static constexpr double kTraversalCost = 1.0;
 
     // Builds the tree over boxes[order[i]]; returns `order` rearranged into leaf
-    // order, so a leaf's primitives are a contiguous range of it. The root's box
-    // in double precision goes to `root`.
-    std::vector<int32_t> build(const std::vector<Box> &boxes, std::vector<int32_t> order,
-                               Box &root);
+    // order, so a leaf's primitives are a contiguous range of it.
+    std::vector<int32_t> build(const std::vector<Box> &boxes, std::vector<int32_t> order);
 
     bool empty() const { return nodes_.empty() && root_count_ == 0; }
+    // The root's box, its float bounds (rounded outward) as doubles.
+    Box root_box() const {
+        Box b;
+        b.lo = {root_lo_[0][0], root_lo_[1][0], root_lo_[2][0]};
+        b.hi = {root_hi_[0][0], root_hi_[1][0], root_hi_[2][0]};
+        return b;
+    }
     // Primitives in the root when it is a leaf (no node to test), else 0.
     int root_leaf() const { return root_count_; }
     // Whether the ray meets the root's box within range (when the root is no leaf).

@@ -17,8 +17,9 @@
 namespace tracer {
 
 // How far a box reaches past its primitive, relative to the primitive's size:
-// the robust tests accept a ray passing up to 1e-6 of the radius outside
-// (sphere.h's kMissMargin, the cylinders' BoundingSphere::kSlack); 1e-5 holds that.
+// the robust tests decide a hit from rounded quantities (sphere.h's closest
+// approach, the cylinders' quadratics and cap discs), a few ulps of the size off
+// the exact surface; 1e-5 is ten orders above that.
 constexpr double kBoxSlack = 1e-5;
 // And relative to the scene's reach (the largest coordinate of the camera, the
 // lights and the bounded primitives): a test's rounding grows with the ray
@@ -58,8 +59,7 @@ class PrimitiveBvh {
         for (const Prim &p : prims) boxes.push_back(bounds_of(p, kReachSlack * reach));
         std::vector<int32_t> order(prims.size());
         std::iota(order.begin(), order.end(), 0);
-        Box root;
-        order_ = tree_.build(boxes, std::move(order), root);
+        order_ = tree_.build(boxes, std::move(order));
     }
     void clear() { *this = PrimitiveBvh(); }
     bool built() const { return !tree_.empty(); }
@@ -80,7 +80,6 @@ class PrimitiveBvh {
     const int32_t *order() const { return order_.data(); }
 
     size_t node_count() const { return tree_.node_count(); }
-    size_t bytes() const { return tree_.bytes() + order_.size() * sizeof(int32_t); }
 
   private:
     BvhTree tree_;
