@@ -37,7 +37,7 @@ from .noise_gate import (
     predicted_maps,
     tracer_replica,
 )
-from .scene_files import load_scene_file, scene_files, shared_parameters
+from .scene_files import load_scene_files
 
 log = logging.getLogger("tracer.conform")
 # Mitsuba's samples per pixel in the suite. Anti-aliased edges are the only
@@ -442,16 +442,9 @@ def select_scenes(
 
     Every file is loaded before any error is raised: `BadInputs` lists each refused one.
     """
-    scenes, refused = [], []
-    files = scene_files(paths)
-    shared = shared_parameters(files, parameters)
-    for f in files:
-        try:
-            scenes.append(load_scene_file(f, allow_outside, parameters, shared))
-        except tracer.SceneError as err:
-            refused.append(err)
-    if shared is not None and (err := shared.unused_error()) is not None:
-        refused.append(err)
+    loaded = [s for _, s in load_scene_files(paths, allow_outside, parameters)]
+    refused = [s for s in loaded if isinstance(s, tracer.SceneError)]
+    scenes = [s for s in loaded if not isinstance(s, tracer.SceneError)]
     if refused:
         raise BadInputs(refused)
     if feature is not None:

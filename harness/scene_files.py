@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -42,11 +42,25 @@ class SharedParameters:
         return tracer.SceneError("-D", "", f"{names}: used by none of the scene files")
 
 
-def shared_parameters(
-    files: Sequence[Path], parameters: dict[str, str] | None
-) -> SharedParameters | None:
-    """The rule for `parameters` over `files`: shared where there are several files."""
-    return SharedParameters(dict(parameters)) if parameters and len(files) > 1 else None
+def load_scene_files(
+    paths: Sequence[str | Path],
+    allow_outside: bool = False,
+    parameters: dict[str, str] | None = None,
+) -> Iterator[tuple[Path, tracer.Scene | tracer.SceneError]]:
+    """Each scene file of `paths` (`scene_files`) with its scene or the error that
+    refused it, every file tried. Over several files the ``-D`` `parameters` are
+    shared (`SharedParameters`): one that no file uses comes last, as the error of
+    the path ``-D``."""
+    files = scene_files(paths)
+    several = parameters and len(files) > 1
+    shared = SharedParameters(dict(parameters)) if several else None
+    for path in files:
+        try:
+            yield path, load_scene_file(path, allow_outside, parameters, shared)
+        except tracer.SceneError as err:
+            yield path, err
+    if shared is not None and (err := shared.unused_error()) is not None:
+        yield Path("-D"), err
 
 
 def load_scene_file(
@@ -57,7 +71,7 @@ def load_scene_file(
 ) -> tracer.Scene:
     """`tracer.load_scene`, with ``-D`` `parameters` for an XML scene only (a TOML
     scene beside it in a folder has no ``$name``). With `shared`, the file takes only
-    the values it uses, and those are added to `shared.used`.
+    the `parameters` it uses, and those are added to `shared.used`.
 
     An XML scene declares no features: the importer names those its content shows
     (kinds, lights, reflection, ...), and here the mask-bearing words a probe render
@@ -68,7 +82,7 @@ def load_scene_file(
     xml = path.suffix.lower() == ".xml"
     if not xml:
         return tracer.load_scene(path, allow_outside=allow_outside)
-    given = dict(shared.given if shared is not None else parameters or {})
+    given = dict(parameters or {})
     try:
         scene = tracer.load_scene(path, allow_outside=allow_outside, parameters=given)
     except UnusedParameters as err:

@@ -11,8 +11,7 @@ analytic primitives are tested in a flat loop by kind; camera and shadow rays
 test only the bounded primitives that lie in their direction from the camera
 or their light (direction grids, the core's direction_grid.h), and so do camera
 rays reflected off a mirror plane, from the camera's image across it
-(mirror_grid.h). `tracer render --explain`
-prints the plan.
+(mirror_grid.h). `tracer render --explain` prints the plan.
 """
 
 from __future__ import annotations
@@ -154,12 +153,9 @@ def _primitive_bvhs(objects, specialise: bool, numerics: str) -> tuple[int, tupl
     The tutorial's float tests can hit outside a box, so that mode keeps its loops."""
     if not specialise or numerics_flags(numerics)[0]:
         return 0, ()
-    counts = {
-        "sphere": sum(isinstance(o, Sphere) for o in objects),
-        "cylinder-finite": sum(isinstance(o, FiniteCylinder) for o in objects),
-    }
-    kinds = tuple(k for k, n in counts.items() if n >= PRIMITIVE_BVH_MIN)
-    return PRIMITIVE_BVH_MIN, kinds
+    kinds = [o.kind for o in objects]
+    bounded = ("sphere", "cylinder-finite")
+    return PRIMITIVE_BVH_MIN, tuple(k for k in bounded if kinds.count(k) >= PRIMITIVE_BVH_MIN)
 
 
 def _sole_mesh_behind_its_facets(objects) -> bool:

@@ -11,7 +11,7 @@ import tracer
 from tracer.errors import one_line
 
 from ..log import LOGGER
-from ..scene_files import load_scene_file, scene_files, shared_parameters
+from ..scene_files import load_scene_files
 from ..undeclared import undeclared_features
 
 
@@ -27,20 +27,13 @@ def validate(
     the ``-D`` values of XML scenes: over several files, each takes those it uses, and
     one that none uses is an error (`SharedParameters`). Returns the errors."""
     errors = []
-    files = scene_files(paths)
-    shared = shared_parameters(files, parameters)
-    for path in files:
-        try:
-            scene = load_scene_file(path, allow_outside, parameters, shared)
-        except tracer.SceneError as err:
-            errors.append(err)
-            print(f"tracer: error: {err}", file=sys.stderr)
+    for path, scene in load_scene_files(paths, allow_outside, parameters):
+        if isinstance(scene, tracer.SceneError):
+            errors.append(scene)
+            print(f"tracer: error: {scene}", file=sys.stderr)
             continue
         print(f"ok {one_line(str(path))}")
         _warn_undeclared(path, scene)
-    if shared is not None and (err := shared.unused_error()) is not None:
-        errors.append(err)
-        print(f"tracer: error: {err}", file=sys.stderr)
     return errors
 
 
